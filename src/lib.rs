@@ -1,0 +1,7 @@
+//! Driveline: torsional dynamics of vehicle drivelines.
+//!
+//! Layers, each depending only on the ones above it (see the README's Architecture section):
+//! [`model`] (model file) -> [`assembly`] (DOFs, constraints, matrices) -> [`laws`] (constitutive
+//! laws) -> [`modal`] (eigenproblem per configuration).
+
+pub mod model;
