@@ -4,4 +4,7 @@
 //! [`model`] (model file) -> [`assembly`] (DOFs, constraints, matrices) -> [`laws`] (constitutive
 //! laws) -> [`modal`] (eigenproblem per configuration).
 
+pub mod assembly;
+pub mod laws;
+pub mod modal;
 pub mod model;

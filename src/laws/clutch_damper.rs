@@ -1,0 +1,176 @@
+//! Multi-stage clutch damper (eq. 1):
+//! `T = k_i (gamma - alpha_i) + beta_i + (H_i/pi) atan(sigma gamma_dot) + c_c gamma_dot`.
+//!
+//! Drive stage `i` (1-based) holds for `u_{i-1} <= gamma < u_i` (`u_0 = 0`; the last stage
+//! continues beyond its limit), coast stage `i` for `-u_i < gamma <= -u_{i-1}`, with
+//! `gamma = 0` in drive stage 1. The characteristic is continuous between stages and jumps by
+//! the preloads at `gamma = 0`: `T(0+) = P_d`, `T(0-) = -P_r`.
+
+use super::{ClutchSide, ClutchState, LinearPiece};
+use crate::model::{ClutchDamper, ClutchStage};
+use std::f64::consts::PI;
+
+fn stages(c: &ClutchDamper, side: ClutchSide) -> &[ClutchStage] {
+    match side {
+        ClutchSide::Drive => &c.drive,
+        ClutchSide::Coast => &c.coast,
+    }
+}
+
+/// The active stage at deflection `gamma`.
+pub fn state_at(c: &ClutchDamper, gamma: f64) -> ClutchState {
+    let side = if gamma >= 0.0 {
+        ClutchSide::Drive
+    } else {
+        ClutchSide::Coast
+    };
+    let list = stages(c, side);
+    let magnitude = gamma.abs();
+    let stage = list
+        .iter()
+        .position(|s| magnitude < s.until)
+        .unwrap_or(list.len() - 1);
+    ClutchState { side, stage }
+}
+
+/// Start `alpha_i` and torque `beta_i` of a stage (signed: negative on the coast side).
+pub fn stage_start(c: &ClutchDamper, state: ClutchState) -> (f64, f64) {
+    let list = stages(c, state.side);
+    let (mut start, mut torque) = (
+        0.0,
+        match state.side {
+            ClutchSide::Drive => c.preload_drive,
+            ClutchSide::Coast => c.preload_coast,
+        },
+    );
+    for s in &list[..state.stage] {
+        torque += s.stiffness * (s.until - start);
+        start = s.until;
+    }
+    match state.side {
+        ClutchSide::Drive => (start, torque),
+        ClutchSide::Coast => (-start, -torque),
+    }
+}
+
+/// The linear piece of a stage: stiffness `k_i`, damping `c_c`, offset `beta_i - k_i alpha_i`.
+pub fn piece(c: &ClutchDamper, state: ClutchState) -> LinearPiece {
+    let k = stages(c, state.side)[state.stage].stiffness;
+    let (alpha, beta) = stage_start(c, state);
+    LinearPiece {
+        stiffness: k,
+        damping: c.damping.unwrap_or(0.0),
+        offset: beta - k * alpha,
+    }
+}
+
+/// Hysteresis width `H_i` of a stage.
+pub fn hysteresis(c: &ClutchDamper, state: ClutchState) -> f64 {
+    stages(c, state.side)[state.stage].hysteresis
+}
+
+/// The smoothed dry-friction torque `(H_i/pi) atan(sigma gamma_dot)` of a stage.
+pub fn friction(c: &ClutchDamper, state: ClutchState, gamma_dot: f64) -> f64 {
+    hysteresis(c, state) / PI * (c.sigma() * gamma_dot).atan()
+}
+
+/// Clutch torque of eq. 1 at deflection `gamma` and rate `gamma_dot`.
+pub fn torque(c: &ClutchDamper, gamma: f64, gamma_dot: f64) -> f64 {
+    let state = state_at(c, gamma);
+    let p = piece(c, state);
+    p.stiffness * gamma + p.offset + p.damping * gamma_dot + friction(c, state, gamma_dot)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn clutch() -> ClutchDamper {
+        let st = |until, stiffness, hysteresis| ClutchStage {
+            until,
+            stiffness,
+            hysteresis,
+        };
+        ClutchDamper {
+            name: "clutch".into(),
+            nodes: vec!["a".into(), "b".into()],
+            drive: vec![st(0.05, 30.0, 2.0), st(0.30, 400.0, 10.0)],
+            coast: vec![st(0.04, 30.0, 2.0), st(0.20, 300.0, 8.0)],
+            preload_drive: 5.0,
+            preload_coast: 4.0,
+            smoothing: Some(100.0),
+            damping: None,
+        }
+    }
+
+    #[test]
+    fn characteristic_is_continuous_between_stages_and_jumps_by_the_preloads() {
+        let c = clutch();
+        let eps = 1e-12;
+        for limit in [0.05, -0.04, 0.30, -0.20] {
+            let below = torque(&c, limit - eps, 0.0);
+            let above = torque(&c, limit + eps, 0.0);
+            assert!(
+                (below - above).abs() < 1e-8,
+                "jump at {limit}: {below} vs {above}"
+            );
+        }
+        assert!((torque(&c, 0.0, 0.0) - 5.0).abs() < 1e-12);
+        assert!((torque(&c, -1e-15, 0.0) + 4.0).abs() < 1e-9);
+        // Closed form on the second drive stage and beyond the last limit.
+        let t = 5.0 + 30.0 * 0.05 + 400.0 * (0.2 - 0.05);
+        assert!((torque(&c, 0.2, 0.0) - t).abs() < 1e-12);
+        let t = -(4.0 + 30.0 * 0.04 + 300.0 * 0.16 + 300.0 * 0.05);
+        assert!((torque(&c, -0.25, 0.0) - t).abs() < 1e-12);
+    }
+
+    #[test]
+    fn friction_saturates_at_half_the_hysteresis_of_the_active_stage() {
+        let c = clutch();
+        let fast = torque(&c, 0.1, 100.0) - torque(&c, 0.1, 0.0);
+        assert!((fast - 5.0).abs() < 2e-3, "{fast}");
+        let slow = torque(&c, 0.01, -100.0) - torque(&c, 0.01, 0.0);
+        assert!((slow + 1.0).abs() < 1e-3, "{slow}");
+    }
+
+    #[test]
+    fn stages_are_found_on_both_sides() {
+        let c = clutch();
+        let s = |g| state_at(&c, g);
+        assert_eq!(
+            s(0.0),
+            ClutchState {
+                side: ClutchSide::Drive,
+                stage: 0
+            }
+        );
+        assert_eq!(
+            s(0.06),
+            ClutchState {
+                side: ClutchSide::Drive,
+                stage: 1
+            }
+        );
+        assert_eq!(
+            s(0.5),
+            ClutchState {
+                side: ClutchSide::Drive,
+                stage: 1
+            }
+        );
+        assert_eq!(
+            s(-0.01),
+            ClutchState {
+                side: ClutchSide::Coast,
+                stage: 0
+            }
+        );
+        assert_eq!(
+            s(-0.05),
+            ClutchState {
+                side: ClutchSide::Coast,
+                stage: 1
+            }
+        );
+    }
+}
