@@ -28,53 +28,12 @@ pub(super) fn eliminate(
     // expr[i]: Some(combination of non-eliminated full coordinates) once i is eliminated.
     let mut expr: Vec<Option<SparseVec>> = vec![None; dim];
     for &(element, row) in constraints {
-        let scale = row.iter().map(|&(_, a)| a.abs()).fold(0.0, f64::max);
-        let mut sub: SparseVec = Vec::new();
-        for &(j, a) in row {
-            match &expr[j] {
-                Some(e) => {
-                    for &(k, b) in e {
-                        add_entry(&mut sub, k, a * b);
-                    }
-                }
-                None => add_entry(&mut sub, j, a),
-            }
-        }
-        sub.retain(|&(_, a)| a.abs() > REDUNDANT * scale);
-        if sub.is_empty() {
-            continue; // redundant (e.g. a consistent loop of rigid ratios)
-        }
-        if sub.len() == 1 && row.len() > 1 {
+        if let Some(remaining) = pivot_row(&mut expr, row)
+            && remaining == 0
+            && row.len() > 1
+        {
             return Err(element);
         }
-        // Pivot: the largest coefficient, the later coordinate on a tie (the driven side).
-        let (p, ap) =
-            sub.iter()
-                .copied()
-                .fold((usize::MAX, 0.0), |(bi, ba): (usize, f64), (i, a)| {
-                    if a.abs() > ba.abs() * (1.0 + 1e-12)
-                        || (a.abs() >= ba.abs() * (1.0 - 1e-12) && i > bi)
-                    {
-                        (i, a)
-                    } else {
-                        (bi, ba)
-                    }
-                });
-        let e: SparseVec = sub
-            .iter()
-            .filter(|&&(i, _)| i != p)
-            .map(|&(i, a)| (i, -a / ap))
-            .collect();
-        // Substitute p in the expressions already made.
-        for other in expr.iter_mut().flatten() {
-            if let Some(pos) = other.iter().position(|&(i, _)| i == p) {
-                let (_, c) = other.swap_remove(pos);
-                for &(k, b) in &e {
-                    add_entry(other, k, c * b);
-                }
-            }
-        }
-        expr[p] = Some(e);
     }
     let mut reduced_index = vec![usize::MAX; dim];
     let mut owners = Vec::new();
@@ -91,6 +50,62 @@ pub(super) fn eliminate(
         })
         .collect();
     Ok(Elimination { transform, owners })
+}
+
+/// Rank of a set of sparse rows over `dim` coordinates.
+pub(super) fn rank(dim: usize, rows: &[&SparseVec]) -> usize {
+    let mut expr: Vec<Option<SparseVec>> = vec![None; dim];
+    rows.iter()
+        .filter(|row| pivot_row(&mut expr, row).is_some())
+        .count()
+}
+
+/// One Gauss-Jordan step: substitutes the coordinates already eliminated into `row`, picks a
+/// pivot and eliminates it. Returns `None` for a redundant row, else the number of other
+/// coordinates the pivot was expressed in.
+fn pivot_row(expr: &mut [Option<SparseVec>], row: &SparseVec) -> Option<usize> {
+    let scale = row.iter().map(|&(_, a)| a.abs()).fold(0.0, f64::max);
+    let mut sub: SparseVec = Vec::new();
+    for &(j, a) in row {
+        match &expr[j] {
+            Some(e) => {
+                for &(k, b) in e {
+                    add_entry(&mut sub, k, a * b);
+                }
+            }
+            None => add_entry(&mut sub, j, a),
+        }
+    }
+    sub.retain(|&(_, a)| a.abs() > REDUNDANT * scale);
+    if sub.is_empty() {
+        return None;
+    }
+    // Pivot: the largest coefficient, the later coordinate on a tie (the driven side).
+    let (p, ap) = sub
+        .iter()
+        .copied()
+        .fold((usize::MAX, 0.0), |(bi, ba): (usize, f64), (i, a)| {
+            let larger = a.abs() > ba.abs() * (1.0 + 1e-12);
+            let tie = a.abs() >= ba.abs() * (1.0 - 1e-12) && i > bi;
+            if larger || tie { (i, a) } else { (bi, ba) }
+        });
+    let e: SparseVec = sub
+        .iter()
+        .filter(|&&(i, _)| i != p)
+        .map(|&(i, a)| (i, -a / ap))
+        .collect();
+    // Substitute p in the expressions already made.
+    for other in expr.iter_mut().flatten() {
+        if let Some(pos) = other.iter().position(|&(i, _)| i == p) {
+            let (_, c) = other.swap_remove(pos);
+            for &(k, b) in &e {
+                add_entry(other, k, c * b);
+            }
+        }
+    }
+    let remaining = e.len();
+    expr[p] = Some(e);
+    Some(remaining)
 }
 
 #[cfg(test)]

@@ -399,36 +399,20 @@ impl Assembly {
         }
     }
 
-    /// Number of free sub-systems: groups of reduced coordinates linked by elastic couplings
-    /// and not held to ground by an element with a single node. With every elastic coupling
-    /// active (the default configuration), each has exactly one rigid-body mode.
-    pub fn free_subsystems(&self) -> usize {
-        let n = self.reduced_dim;
-        let mut parent: Vec<usize> = (0..n).collect();
-        fn root(parent: &mut [usize], mut i: usize) -> usize {
-            while parent[i] != i {
-                parent[i] = parent[parent[i]];
-                i = parent[i];
-            }
-            i
-        }
-        let mut grounded = Vec::new();
-        for c in self.couplings.iter().filter(|c| c.law.is_elastic()) {
-            let Some(&(first, _)) = c.reduced.first() else {
-                continue;
-            };
-            for &(r, _) in &c.reduced[1..] {
-                let (a, b) = (root(&mut parent, r), root(&mut parent, first));
-                parent[a] = b;
-            }
-            if c.measure.len() == 1 {
-                grounded.push(first);
-            }
-        }
-        let grounded_roots: Vec<usize> = grounded.iter().map(|&g| root(&mut parent, g)).collect();
-        (0..n)
-            .filter(|&i| root(&mut parent, i) == i && !grounded_roots.contains(&i))
-            .count()
+    /// Number of rigid-body modes of a configuration, counted kinematically: the dimension
+    /// of the motions that leave every measure with a stiffness unchanged (`n_r` minus the
+    /// rank of those measures). `elastic[c]` says whether coupling `c` has a stiffness in the
+    /// configuration. One per free sub-system, plus one for each open differential whose
+    /// sides are free to turn against each other.
+    pub fn rigid_body_modes(&self, elastic: &[bool]) -> usize {
+        let rows: Vec<&SparseVec> = self
+            .couplings
+            .iter()
+            .zip(elastic)
+            .filter(|(_, e)| **e)
+            .map(|(c, _)| &c.reduced)
+            .collect();
+        self.reduced_dim - constraints::rank(self.reduced_dim, &rows)
     }
 }
 

@@ -55,7 +55,6 @@ pub fn run(args: Args) -> anyhow::Result<()> {
             "dofs": assembly.reduced_dim,
             "nodes": assembly.dofs.len(),
             "configuration": configuration.describe(&assembly),
-            "free_subsystems": assembly.free_subsystems(),
             "rigid_body_modes": modes.rigid_body_count(),
             "modes": list.iter().map(|(k, f, shape, energy)| json!({
                 "index": k,

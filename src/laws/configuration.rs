@@ -158,6 +158,16 @@ impl Configuration {
         Ok(cfg)
     }
 
+    /// Whether each coupling has a stiffness in this configuration.
+    pub fn elastic(&self, assembly: &Assembly) -> Vec<bool> {
+        assembly
+            .couplings
+            .iter()
+            .zip(&self.states)
+            .map(|(c, &s)| super::piece(&c.law, s).stiffness > 0.0)
+            .collect()
+    }
+
     /// Writes the configuration of an assembly in the `parse` syntax (non-default entries and
     /// defaults alike, every non-linear element).
     pub fn describe(&self, assembly: &Assembly) -> String {

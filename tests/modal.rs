@@ -1,0 +1,590 @@
+//! Modal analysis against closed forms and independent calculations.
+
+mod common;
+
+use common::*;
+use driveline::assembly::Assembly;
+use driveline::laws::{Configuration, LinearSystem, dense};
+use driveline::modal::{self, mode_energy};
+use std::f64::consts::PI;
+
+fn hz(l: f64) -> f64 {
+    l.max(0.0).sqrt() / (2.0 * PI)
+}
+
+#[test]
+fn two_inertia_chain_matches_closed_form() {
+    let m = model(
+        r#"format = "driveline-model/1"
+name = "two"
+[[node]]
+name = "engine"
+inertia = 0.15
+[[node]]
+name = "load"
+inertia = 0.9
+[[element]]
+type = "spring"
+name = "k"
+nodes = ["engine", "load"]
+stiffness = 650.0
+"#,
+    );
+    let f = frequencies(&m);
+    let exact = hz(650.0 * (1.0 / 0.15 + 1.0 / 0.9));
+    assert_close(&f, &[0.0, exact], 1e-10, 1e-9);
+}
+
+fn three_inertia(j: [f64; 3], k: [f64; 2]) -> Vec<f64> {
+    // det(K - l M) = l (l² - b l + c) with b, c from the chain.
+    let b = k[0] / j[0] + k[0] / j[1] + k[1] / j[1] + k[1] / j[2];
+    let c = k[0] * k[1] * (j[0] + j[1] + j[2]) / (j[0] * j[1] * j[2]);
+    let d = (b * b - 4.0 * c).sqrt();
+    vec![0.0, hz((b - d) / 2.0), hz((b + d) / 2.0)]
+}
+
+#[test]
+fn three_inertia_chain_matches_closed_form() {
+    let m = model(
+        r#"format = "driveline-model/1"
+name = "three"
+[[node]]
+name = "a"
+inertia = 0.12
+[[node]]
+name = "b"
+inertia = 0.006
+[[node]]
+name = "c"
+inertia = 1.4
+[[element]]
+type = "spring"
+name = "clutch"
+nodes = ["a", "b"]
+stiffness = 400.0
+[[element]]
+type = "spring"
+name = "shaft"
+nodes = ["b", "c"]
+stiffness = 9000.0
+"#,
+    );
+    assert_close(
+        &frequencies(&m),
+        &three_inertia([0.12, 0.006, 1.4], [400.0, 9000.0]),
+        1e-10,
+        1e-9,
+    );
+}
+
+fn geared(mesh: &str) -> String {
+    format!(
+        r#"format = "driveline-model/1"
+name = "geared"
+[[node]]
+name = "engine"
+inertia = 0.12
+[[node]]
+name = "pinion"
+inertia = 0.004
+[[node]]
+name = "wheel"
+inertia = 0.02
+[[node]]
+name = "load"
+inertia = 3.0
+[[element]]
+type = "spring"
+name = "clutch"
+nodes = ["engine", "pinion"]
+stiffness = 400.0
+[[element]]
+type = "gear_mesh"
+name = "mesh"
+nodes = ["pinion", "wheel"]
+radii = [0.02, 0.07]
+{mesh}
+[[element]]
+type = "spring"
+name = "axle"
+nodes = ["wheel", "load"]
+stiffness = 9000.0
+"#
+    )
+}
+
+#[test]
+fn rigid_ratio_reflects_inertia_and_stiffness_by_n_squared() {
+    // Referred to the wheel side, the engine and pinion inertias become J n² and the clutch
+    // stiffness k n² (n = 3.5): a three-inertia chain.
+    let n: f64 = 0.07 / 0.02;
+    let f = frequencies(&model(&geared("")));
+    let exact = three_inertia(
+        [0.12 * n * n, 0.004 * n * n + 0.02, 3.0],
+        [400.0 * n * n, 9000.0],
+    );
+    assert_close(&f, &exact, 1e-10, 1e-9);
+    // The wheel turns the other way at 1/n of the pinion speed.
+    let asm = Assembly::new(&model(&geared(""))).unwrap();
+    assert_eq!(asm.reduced_dim, 3);
+    let shape = asm.expand(&[0.0, 1.0, 0.0]);
+    let (p, w) = (asm.dofs.iter().position(|d| d.name == "pinion").unwrap(), 2);
+    assert!((shape[w] / shape[p] + 1.0 / n).abs() < 1e-14);
+}
+
+#[test]
+fn stiff_compliant_mesh_converges_to_the_rigid_ratio() {
+    let rigid = frequencies(&model(&geared("")));
+    let mut errors = Vec::new();
+    for k in [1e9, 1e10, 1e11] {
+        let f = frequencies(&model(&geared(&format!("stiffness = {k:e}"))));
+        // The compliant model has one more (mesh) mode, far above the others.
+        assert!(f[3] > 1e3, "mesh mode {}", f[3]);
+        let e = (1..3)
+            .map(|i| ((f[i] - rigid[i]) / rigid[i]).abs())
+            .fold(0.0, f64::max);
+        errors.push(e);
+    }
+    // Static condensation error ~ 1/k: ten times stiffer, ten times closer.
+    assert!(errors[2] < 1e-5, "{errors:?}");
+    for w in errors.windows(2) {
+        let ratio = w[0] / w[1];
+        assert!(
+            (ratio - 10.0).abs() < 1.0,
+            "convergence ratio {ratio} ({errors:?})"
+        );
+    }
+}
+
+fn chain(segments: usize, mass_model: &str) -> String {
+    format!(
+        r#"format = "driveline-model/1"
+name = "fe_chain"
+[[node]]
+name = "left"
+[[node]]
+name = "right"
+[[element]]
+type = "shaft"
+name = "rod"
+nodes = ["left", "right"]
+stiffness = 1.0e4
+inertia = 0.5
+segments = {segments}
+mass_model = "{mass_model}"
+"#
+    )
+}
+
+#[test]
+fn free_free_fe_chain_matches_the_discrete_dispersion_relation() {
+    let big_n = 12;
+    let (k_e, i_e) = (1.0e4 * big_n as f64, 0.5 / big_n as f64);
+    for (mass, law) in [
+        (
+            "consistent",
+            Box::new(|t: f64| 6.0 * k_e / i_e * (1.0 - t.cos()) / (2.0 + t.cos()))
+                as Box<dyn Fn(f64) -> f64>,
+        ),
+        (
+            "lumped",
+            Box::new(|t: f64| 2.0 * k_e / i_e * (1.0 - t.cos())),
+        ),
+    ] {
+        let f = frequencies(&model(&chain(big_n, mass)));
+        let exact: Vec<f64> = (0..=big_n)
+            .map(|n| hz(law(n as f64 * PI / big_n as f64)))
+            .collect();
+        assert_close(&f, &exact, 1e-10, 1e-6);
+    }
+}
+
+#[test]
+fn lowest_modes_of_a_large_chain_by_subspace_iteration_match_the_closed_form() {
+    let big_n = 1500; // above the dense limit: sparse shift-invert subspace iteration
+    let (k_e, i_e) = (1.0e4 * big_n as f64, 0.5 / big_n as f64);
+    let m = model(&chain(big_n, "consistent"));
+    let asm = Assembly::new(&m).unwrap();
+    assert!(asm.reduced_dim > modal::DENSE_LIMIT);
+    let cfg = Configuration::default_for(&asm);
+    let modes = modal::solve(&asm, &cfg, Some(20)).unwrap();
+    let exact: Vec<f64> = (0..20)
+        .map(|n| {
+            let t = n as f64 * PI / big_n as f64;
+            hz(6.0 * k_e / i_e * (1.0 - t.cos()) / (2.0 + t.cos()))
+        })
+        .collect();
+    assert_close(&modes.frequencies_hz(), &exact, 1e-8, 1e-6);
+    assert_m_orthonormal(&asm, &cfg, &modes, 1e-8);
+}
+
+fn assert_m_orthonormal(asm: &Assembly, cfg: &Configuration, modes: &modal::Modes, tol: f64) {
+    let m = dense(asm.reduced_dim, &asm.mass_reduced);
+    let sys = LinearSystem::new(asm, cfg);
+    let k = dense(sys.dim, &sys.stiffness);
+    let phi = &modes.shapes;
+    let mm = phi.transpose() * &m * phi;
+    let kk = phi.transpose() * &k * phi;
+    let scale = modes.eigenvalues.iter().fold(1.0f64, |a, &b| a.max(b));
+    for i in 0..modes.len() {
+        for j in 0..modes.len() {
+            let id = if i == j { 1.0 } else { 0.0 };
+            assert!(
+                (mm[(i, j)] - id).abs() < tol,
+                "M-orthonormality ({i},{j}) {}",
+                mm[(i, j)]
+            );
+            let l = if i == j { modes.eigenvalues[i] } else { 0.0 };
+            assert!(
+                (kk[(i, j)] - l).abs() < tol * scale,
+                "K-diagonality ({i},{j}) {}",
+                kk[(i, j)]
+            );
+        }
+    }
+}
+
+/// Flywheel - clutch - pinion = rigid final drive = crown; rigid open differential; unequal
+/// drive shafts to two wheels.
+fn branched(differential_first: bool) -> String {
+    let diff = r#"
+[[element]]
+type = "differential"
+name = "diff"
+carrier = "crown"
+sides = ["side_left", "side_right"]
+"#;
+    let rest = r#"
+[[element]]
+type = "spring"
+name = "clutch"
+nodes = ["flywheel", "pinion"]
+stiffness = 500.0
+[[element]]
+type = "gear_mesh"
+name = "final_drive"
+nodes = ["pinion", "crown"]
+radii = [0.03, 0.12]
+[[element]]
+type = "spring"
+name = "shaft_left"
+nodes = ["side_left", "wheel_left"]
+stiffness = 6000.0
+[[element]]
+type = "spring"
+name = "shaft_right"
+nodes = ["side_right", "wheel_right"]
+stiffness = 11000.0
+"#;
+    let nodes = r#"format = "driveline-model/1"
+name = "branched"
+[[node]]
+name = "flywheel"
+inertia = 0.15
+[[node]]
+name = "pinion"
+inertia = 0.01
+[[node]]
+name = "crown"
+inertia = 0.05
+[[node]]
+name = "side_left"
+inertia = 0.002
+[[node]]
+name = "side_right"
+inertia = 0.002
+[[node]]
+name = "wheel_left"
+inertia = 1.0
+[[node]]
+name = "wheel_right"
+inertia = 1.0
+"#;
+    if differential_first {
+        format!("{nodes}{diff}{rest}")
+    } else {
+        format!("{nodes}{rest}{diff}")
+    }
+}
+
+#[test]
+fn rigid_differential_and_final_drive_match_a_hand_condensed_model() {
+    // Hand condensation: coordinates [theta_f, theta_p, theta_l, theta_wl, theta_wr] with
+    // theta_c = -theta_p / n (rigid final drive, n = 4) and theta_r = 2 theta_c - theta_l.
+    let n = 4.0;
+    let (jf, jp, jc, js, jw) = (0.15, 0.01, 0.05, 0.002, 1.0);
+    let (kc, kl, kr) = (500.0, 6000.0, 11000.0);
+    // theta_r = -2/n theta_p - theta_l: r = [0, -2/n, -1, 0, 0]; theta_c: c = [0, -1/n, 0, 0, 0].
+    let r = [0.0, -2.0 / n, -1.0, 0.0, 0.0];
+    let c = [0.0, -1.0 / n, 0.0, 0.0, 0.0];
+    let e = |i: usize| {
+        let mut v = [0.0; 5];
+        v[i] = 1.0;
+        v
+    };
+    let mut m = faer::Mat::<f64>::zeros(5, 5);
+    let mut k = faer::Mat::<f64>::zeros(5, 5);
+    let add = |mat: &mut faer::Mat<f64>, x: f64, v: [f64; 5]| {
+        for i in 0..5 {
+            for j in 0..5 {
+                mat[(i, j)] += x * v[i] * v[j];
+            }
+        }
+    };
+    add(&mut m, jf, e(0));
+    add(&mut m, jp, e(1));
+    add(&mut m, jc, c);
+    add(&mut m, js, e(2));
+    add(&mut m, js, r);
+    add(&mut m, jw, e(3));
+    add(&mut m, jw, e(4));
+    let diff = |a: [f64; 5], b: [f64; 5]| std::array::from_fn::<f64, 5, _>(|i| a[i] - b[i]);
+    add(&mut k, kc, diff(e(0), e(1)));
+    add(&mut k, kl, diff(e(2), e(3)));
+    add(&mut k, kr, diff(r, e(4)));
+    let exact = reference_frequencies(&m, &k);
+    // Without road contact the open differential lets the wheels turn against each other: two
+    // rigid-body modes (the whole line, and the sides in opposition), three elastic ones.
+    for first in [true, false] {
+        let m = model(&branched(first));
+        let asm = Assembly::new(&m).unwrap();
+        let cfg = Configuration::default_for(&asm);
+        assert_eq!(asm.rigid_body_modes(&cfg.elastic(&asm)), 2);
+        let f = frequencies(&m);
+        assert_eq!(f.len(), 5);
+        assert!(
+            f[0] < 1e-3 && f[1] < 1e-3,
+            "two rigid-body modes, got {f:?}"
+        );
+        assert!(
+            exact[0] < 1e-3 && exact[1] < 1e-3,
+            "reference: two rigid-body modes, got {exact:?}"
+        );
+        assert_close(&f[2..], &exact[2..], 1e-9, 1e-9);
+    }
+}
+
+#[test]
+fn vehicle_subsystem_gives_the_matrices_of_eq_10() {
+    let (it, mv, mh, kt, r, kl, kr) = (1.1, 1250.0, 35.0, 2.0e5, 0.29, 4.0e6, 5.0e6);
+    let m = model(&format!(
+        r#"format = "driveline-model/1"
+name = "vehicle"
+[[node]]
+name = "wheel_left"
+inertia = {it}
+[[node]]
+name = "wheel_right"
+inertia = {it}
+[[node]]
+name = "vehicle"
+kind = "translation"
+mass = {mv}
+[[node]]
+name = "hub_left"
+kind = "translation"
+mass = {mh}
+[[node]]
+name = "hub_right"
+kind = "translation"
+mass = {mh}
+[[element]]
+type = "tyre"
+name = "tyre_left"
+wheel = "wheel_left"
+hub = "hub_left"
+radius = {r}
+stiffness = {kt}
+[[element]]
+type = "tyre"
+name = "tyre_right"
+wheel = "wheel_right"
+hub = "hub_right"
+radius = {r}
+stiffness = {kt}
+[[element]]
+type = "translational_spring"
+name = "front_left"
+nodes = ["vehicle", "hub_left"]
+stiffness = {kl}
+[[element]]
+type = "translational_spring"
+name = "front_right"
+nodes = ["vehicle", "hub_right"]
+stiffness = {kr}
+"#
+    ));
+    let (mm, kk) = matrices(&m);
+    // Eq. 10 with the paper's torsional tyre stiffness K_t' = K_t R² (N·m/rad) and its
+    // displacements X = -x (the paper measures X backwards: delta = X + R theta).
+    let ktp = kt * r * r;
+    let paper_k = [
+        [ktp, 0.0, 0.0, ktp / r, 0.0],
+        [0.0, ktp, 0.0, 0.0, ktp / r],
+        [0.0, 0.0, kr + kl, -kl, -kr],
+        [ktp / r, 0.0, -kl, ktp / (r * r) + kl, 0.0],
+        [0.0, ktp / r, -kr, 0.0, ktp / (r * r) + kr],
+    ];
+    let paper_m = [it, it, mv, mh, mh];
+    let s = [1.0, 1.0, -1.0, -1.0, -1.0];
+    for i in 0..5 {
+        for j in 0..5 {
+            let want = s[i] * s[j] * paper_k[i][j];
+            assert!(
+                (kk[(i, j)] - want).abs() <= 1e-12 * want.abs().max(1.0),
+                "K({i},{j}) {} vs {want}",
+                kk[(i, j)]
+            );
+            let want = if i == j { paper_m[i] } else { 0.0 };
+            assert_eq!(mm[(i, j)], want, "M({i},{j})");
+        }
+    }
+}
+
+#[test]
+fn shapes_are_m_orthonormal_invariant_to_node_order_and_energy_shares_sum_to_one() {
+    let a = model(&branched(true));
+    let asm = Assembly::new(&a).unwrap();
+    let cfg = Configuration::default_for(&asm);
+    let modes = modal::solve(&asm, &cfg, None).unwrap();
+    assert_m_orthonormal(&asm, &cfg, &modes, 1e-10);
+    for k in 0..modes.len() {
+        let e = mode_energy(&asm, &cfg, &modes.full_shape(&asm, k), modes.eigenvalues[k]);
+        assert!((e.kinetic.iter().sum::<f64>() - 1.0).abs() < 1e-12);
+        let strain: f64 = e.strain.iter().sum();
+        if modes.eigenvalues[k] == 0.0 {
+            assert!(k < 2, "two rigid-body modes come first");
+            assert_eq!(strain, 0.0, "rigid-body mode has no strain energy");
+        } else {
+            assert!((strain - 1.0).abs() < 1e-12);
+        }
+    }
+    // The same model with its [[node]] blocks in reverse order.
+    let text = branched(true);
+    let (head, body) = text.split_at(text.find("[[node]]").unwrap());
+    let end = body.find("[[element]]").unwrap();
+    let mut blocks: Vec<&str> = body[..end]
+        .split("[[node]]")
+        .filter(|b| !b.trim().is_empty())
+        .collect();
+    blocks.reverse();
+    let reversed = format!(
+        "{head}{}{}",
+        blocks
+            .iter()
+            .map(|b| format!("[[node]]{b}"))
+            .collect::<String>(),
+        &body[end..]
+    );
+    let b = model(&reversed);
+    assert_ne!(a.nodes[0].name, b.nodes[0].name);
+    let asm_b = Assembly::new(&b).unwrap();
+    let cfg_b = Configuration::default_for(&asm_b);
+    let modes_b = modal::solve(&asm_b, &cfg_b, None).unwrap();
+    assert_close(
+        &modes_b.frequencies_hz()[2..],
+        &modes.frequencies_hz()[2..],
+        1e-10,
+        1e-9,
+    );
+    let normalized = |asm: &Assembly, modes: &modal::Modes, k: usize| {
+        let s = modes.full_shape(asm, k);
+        let big = s
+            .iter()
+            .copied()
+            .fold(0.0f64, |a, b| if b.abs() > a.abs() { b } else { a });
+        asm.dofs
+            .iter()
+            .zip(s)
+            .map(|(d, x)| (d.name.clone(), x / big))
+            .collect::<std::collections::HashMap<_, _>>()
+    };
+    for k in 2..modes.len() {
+        let (sa, sb) = (normalized(&asm, &modes, k), normalized(&asm_b, &modes_b, k));
+        for (name, x) in &sa {
+            assert!(
+                (x - sb[name]).abs() < 1e-8,
+                "mode {k} node {name}: {x} vs {}",
+                sb[name]
+            );
+        }
+    }
+}
+
+#[test]
+fn one_rigid_body_mode_per_free_subsystem() {
+    // Two separate drivelines in one file, plus an idle gear held only by a backlash mesh.
+    let m = model(
+        r#"format = "driveline-model/1"
+name = "two_systems"
+[[node]]
+name = "a1"
+inertia = 0.1
+[[node]]
+name = "b1"
+inertia = 0.2
+[[node]]
+name = "a2"
+inertia = 0.3
+[[node]]
+name = "b2"
+inertia = 0.4
+[[node]]
+name = "idler"
+inertia = 0.001
+[[element]]
+type = "spring"
+name = "k1"
+nodes = ["a1", "b1"]
+stiffness = 100.0
+[[element]]
+type = "spring"
+name = "k2"
+nodes = ["a2", "b2"]
+stiffness = 100.0
+[[element]]
+type = "gear_mesh"
+name = "idle_mesh"
+nodes = ["b2", "idler"]
+radii = [0.03, 0.04]
+stiffness = 2.0e8
+backlash = 1.0e-4
+"#,
+    );
+    let asm = Assembly::new(&m).unwrap();
+    let cfg = Configuration::default_for(&asm);
+    assert_eq!(asm.rigid_body_modes(&cfg.elastic(&asm)), 2);
+    let modes = modal::solve(&asm, &cfg, None).unwrap();
+    assert_eq!(modes.rigid_body_count(), 2);
+    // With the mesh open the idler floats: a third rigid-body mode.
+    let open = Configuration::parse(&asm, "idle_mesh=open").unwrap();
+    assert_eq!(asm.rigid_body_modes(&open.elastic(&asm)), 3);
+    assert_eq!(
+        modal::solve(&asm, &open, None).unwrap().rigid_body_count(),
+        3
+    );
+    // A spring to ground removes the rigid-body mode of its sub-system.
+    let grounded = model(&format!(
+        "{}\n[[element]]\ntype = \"spring\"\nname = \"mount\"\nnodes = [\"a1\"]\nstiffness = 50.0\n",
+        r#"format = "driveline-model/1"
+name = "grounded"
+[[node]]
+name = "a1"
+inertia = 0.1
+[[node]]
+name = "b1"
+inertia = 0.2
+[[element]]
+type = "spring"
+name = "k1"
+nodes = ["a1", "b1"]
+stiffness = 100.0"#
+    ));
+    let asm = Assembly::new(&grounded).unwrap();
+    let cfg = Configuration::default_for(&asm);
+    assert_eq!(asm.rigid_body_modes(&cfg.elastic(&asm)), 0);
+    assert_eq!(
+        modal::solve(&asm, &cfg, None).unwrap().rigid_body_count(),
+        0
+    );
+}
