@@ -201,7 +201,7 @@ fn free_free_fe_chain_matches_the_discrete_dispersion_relation() {
 
 #[test]
 fn lowest_modes_of_a_large_chain_by_subspace_iteration_match_the_closed_form() {
-    let big_n = 1500; // above the dense limit: sparse shift-invert subspace iteration
+    let big_n = 1500; // above the dense limit: sparse block shift-invert Krylov iteration
     let (k_e, i_e) = (1.0e4 * big_n as f64, 0.5 / big_n as f64);
     let m = model(&chain(big_n, "consistent"));
     let asm = Assembly::new(&m).unwrap();

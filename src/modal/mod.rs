@@ -1,14 +1,15 @@
 //! Modal analysis: the generalized symmetric eigenproblem `K phi = omega^2 M phi` (eq. 12) of a
 //! configuration, mode shapes at every node, and each mode's energy distribution.
 //!
-//! Small problems are solved densely (Cholesky of M, self-adjoint eigensolver of
-//! `L^-1 K L^-T`); the lowest modes of large ones by shift-invert subspace iteration on a
-//! sparse Cholesky factorization ([`subspace`]). Shapes are M-orthonormal in reduced coordinates.
+//! Small problems are solved densely (Cholesky of `K + s M`, self-adjoint eigensolver of the
+//! shift-invert form, see `dense`); the lowest modes of large ones by block shift-invert Krylov
+//! iteration on a sparse Cholesky factorization (see `krylov`). Shapes are M-orthonormal in
+//! reduced coordinates.
 #![forbid(unsafe_code)]
 
 mod dense;
 mod energy;
-mod subspace;
+mod krylov;
 
 pub use energy::{ModeEnergy, mode_energy};
 
@@ -16,7 +17,7 @@ use crate::assembly::Assembly;
 use crate::laws::{Configuration, LinearSystem};
 use faer::Mat;
 
-/// Above this many reduced coordinates, a request for a few modes uses subspace iteration.
+/// Above this many reduced coordinates, a request for a few modes uses the block Krylov solver.
 pub const DENSE_LIMIT: usize = 600;
 
 /// Frequencies below this, in Hz, are reported as rigid-body modes.
@@ -112,7 +113,7 @@ pub fn solve_system(
     let mut modes = if n <= DENSE_LIMIT || 3 * wanted > n {
         dense::solve(assembly, system)?
     } else {
-        subspace::solve(assembly, system, wanted)?
+        krylov::solve(assembly, system, wanted)?
     };
     truncate(&mut modes, wanted);
     // Round-off makes rigid-body eigenvalues slightly negative or positive: clamp them.
