@@ -2,6 +2,8 @@
 //!
 //! Layers, each depending only on the ones above it (see the README's Architecture section):
 //! [`model`] (model file) -> [`assembly`] (DOFs, constraints, matrices) -> [`laws`] (constitutive
-//! laws) -> [`modal`] (eigenproblem per configuration).
+//! laws) -> [`modal`] (eigenproblem per configuration);
+//! [`signal`] (IAS demodulation, order tracking, synthetic probe) stands on slices of samples.
 
 pub mod model;
+pub mod signal;
