@@ -269,3 +269,97 @@ fn bad_input_is_named() {
         SignalError::Empty
     );
 }
+
+#[test]
+fn cli_probe_ias_orders_round_trip() {
+    // A simulation-like CSV at 1 kHz: 1500 -> 2100 rpm over 2 s with the 1 % order-2 ripple.
+    let dir = std::env::temp_dir().join(format!("driveline-signal-cli-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let w_ref = |t: f64| (1500.0 + 300.0 * t) * RPM;
+    let f = |t: f64, theta: f64| w_ref(t) * (1.0 + RIPPLE * (2.0 * theta).sin());
+    let (mut theta, dt) = (0.0, 1e-5);
+    let mut text = String::from("time,flywheel.speed\n");
+    for i in 0..=200_000 {
+        let t = i as f64 * dt;
+        if i % 100 == 0 {
+            text.push_str(&format!("{},{}\n", t, f(t, theta)));
+        }
+        let k1 = f(t, theta);
+        let k2 = f(t + 0.5 * dt, theta + 0.5 * dt * k1);
+        let k3 = f(t + 0.5 * dt, theta + 0.5 * dt * k2);
+        let k4 = f(t + dt, theta + dt * k3);
+        theta += dt / 6.0 * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
+    }
+    let path = |name: &str| dir.join(name).to_str().unwrap().to_string();
+    std::fs::write(path("sim.csv"), text).unwrap();
+    let run = |args: &[&str]| {
+        let out = std::process::Command::new(env!("CARGO_BIN_EXE_driveline"))
+            .args(args)
+            .output()
+            .unwrap();
+        assert!(
+            out.status.success(),
+            "{args:?}: {}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        String::from_utf8(out.stdout).unwrap()
+    };
+    run(&[
+        "probe",
+        &path("sim.csv"),
+        "--column",
+        "flywheel.speed",
+        "--teeth",
+        "60",
+        "--sample-rate",
+        "40000",
+        "--noise",
+        "0.02",
+        "--seed",
+        "5",
+        "--output",
+        &path("probe.csv"),
+    ]);
+    run(&[
+        "ias",
+        &path("probe.csv"),
+        "--teeth",
+        "60",
+        "--output",
+        &path("ias.csv"),
+    ]);
+    let ias = std::fs::read_to_string(path("ias.csv")).unwrap();
+    assert!(ias.starts_with("time,angle,speed,rpm\n"), "{}", &ias[..40]);
+    let json = run(&[
+        "orders",
+        &path("ias.csv"),
+        "--column",
+        "speed",
+        "--orders",
+        "2,4",
+        "--json",
+    ]);
+    let value: serde_json::Value = serde_json::from_str(&json).unwrap();
+    let rpm = value["rpm"].as_array().unwrap();
+    let order2 = &value["orders"][0];
+    assert_eq!(order2["order"], 2.0);
+    assert!(rpm.len() >= 7, "{} blocks", rpm.len());
+    for (r, a) in rpm.iter().zip(order2["amplitude"].as_array().unwrap()) {
+        let expected = RIPPLE * r.as_f64().unwrap() * RPM;
+        let error = a.as_f64().unwrap() / expected - 1.0;
+        assert!(
+            error.abs() < 0.01,
+            "order-2 amplitude error {error} at {r} rpm"
+        );
+    }
+    let bad = std::process::Command::new(env!("CARGO_BIN_EXE_driveline"))
+        .args(["orders", &path("ias.csv"), "--column", "nope"])
+        .output()
+        .unwrap();
+    assert!(!bad.status.success());
+    assert!(
+        String::from_utf8_lossy(&bad.stderr)
+            .contains("no column 'nope' (columns: time, angle, speed, rpm)")
+    );
+    std::fs::remove_dir_all(&dir).unwrap();
+}
