@@ -1,6 +1,10 @@
 //! Command-line interface: one module per subcommand.
 
+pub mod ias;
 mod modal;
+pub mod orders;
+pub mod probe;
+mod table;
 
 use anyhow::Context;
 use driveline::model::Model;
@@ -18,12 +22,21 @@ pub struct Cli {
 enum Command {
     /// Natural frequencies, mode shapes and energy distribution of one configuration.
     Modal(modal::Args),
+    /// Instantaneous angular speed from a toothed-wheel probe signal.
+    Ias(ias::Args),
+    /// Order amplitudes of a speed history against rpm.
+    Orders(orders::Args),
+    /// Synthetic toothed-wheel probe signal from a simulated history.
+    Probe(probe::Args),
 }
 
 /// Runs the chosen subcommand.
 pub fn run(cli: Cli) -> anyhow::Result<()> {
     match cli.command {
         Command::Modal(args) => modal::run(args),
+        Command::Ias(args) => ias::run(args),
+        Command::Orders(args) => orders::run(args),
+        Command::Probe(args) => probe::run(args),
     }
 }
 
