@@ -2,9 +2,10 @@
 //!
 //! Layers, each depending only on the ones above it (see the README's Architecture section):
 //! [`model`] (model file) -> [`assembly`] (DOFs, constraints, matrices) -> [`laws`] (constitutive
-//! laws) -> [`modal`] (eigenproblem per configuration).
+//! laws) -> [`modal`] (eigenproblem per configuration) -> [`transient`] (time integration).
 
 pub mod assembly;
 pub mod laws;
 pub mod modal;
 pub mod model;
+pub mod transient;

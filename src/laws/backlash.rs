@@ -55,6 +55,29 @@ pub fn piece(stiffness: f64, damping: f64, half_gap: f64, state: MeshState) -> L
     }
 }
 
+/// Strain energy `k y^2 / 2` of the contact.
+pub fn potential(stiffness: f64, half_gap: f64, delta: f64) -> f64 {
+    0.5 * stiffness * clearance(half_gap, delta).powi(2)
+}
+
+/// Range of the measure in which a contact state holds.
+pub fn interval(half_gap: f64, state: MeshState) -> (f64, f64) {
+    match state {
+        MeshState::Drive => (half_gap, f64::INFINITY),
+        MeshState::Open => (-half_gap, half_gap),
+        MeshState::Coast => (f64::NEG_INFINITY, -half_gap),
+    }
+}
+
+/// The state entered when the measure leaves `state` upwards or downwards.
+pub fn neighbour(state: MeshState, upward: bool) -> MeshState {
+    match (state, upward) {
+        (MeshState::Open, true) => MeshState::Drive,
+        (MeshState::Open, false) => MeshState::Coast,
+        _ => MeshState::Open,
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

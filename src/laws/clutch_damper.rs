@@ -81,6 +81,82 @@ pub fn torque(c: &ClutchDamper, gamma: f64, gamma_dot: f64) -> f64 {
     p.stiffness * gamma + p.offset + p.damping * gamma_dot + friction(c, state, gamma_dot)
 }
 
+/// Elastic strain energy `integral_0^gamma (k_i (g - alpha_i) + beta_i) dg` of the piecewise
+/// characteristic (preload included, friction and viscous parts excluded).
+pub fn potential(c: &ClutchDamper, gamma: f64) -> f64 {
+    let target = state_at(c, gamma);
+    let mut energy = 0.0;
+    for stage in 0..target.stage {
+        let state = ClutchState {
+            side: target.side,
+            stage,
+        };
+        let (alpha, beta) = stage_start(c, state);
+        let (end, _) = stage_start(
+            c,
+            ClutchState {
+                stage: stage + 1,
+                ..state
+            },
+        );
+        let k = stages(c, target.side)[stage].stiffness;
+        energy += beta * (end - alpha) + 0.5 * k * (end - alpha).powi(2);
+    }
+    let (alpha, beta) = stage_start(c, target);
+    let k = stages(c, target.side)[target.stage].stiffness;
+    energy + beta * (gamma - alpha) + 0.5 * k * (gamma - alpha).powi(2)
+}
+
+/// Range `[low, high)` of deflections (for the coast side `(low, high]`) in which a stage is
+/// active; infinite beyond the last stage.
+pub fn interval(c: &ClutchDamper, state: ClutchState) -> (f64, f64) {
+    let list = stages(c, state.side);
+    let start = if state.stage == 0 {
+        0.0
+    } else {
+        list[state.stage - 1].until
+    };
+    let end = if state.stage + 1 == list.len() {
+        f64::INFINITY
+    } else {
+        list[state.stage].until
+    };
+    match state.side {
+        ClutchSide::Drive => (start, end),
+        ClutchSide::Coast => (-end, -start),
+    }
+}
+
+/// The stage entered when the deflection leaves `state` upwards (`upward`) or downwards.
+pub fn neighbour(state: ClutchState, upward: bool) -> ClutchState {
+    match (state.side, upward, state.stage) {
+        (ClutchSide::Drive, true, s) => ClutchState {
+            side: ClutchSide::Drive,
+            stage: s + 1,
+        },
+        (ClutchSide::Drive, false, 0) => ClutchState {
+            side: ClutchSide::Coast,
+            stage: 0,
+        },
+        (ClutchSide::Drive, false, s) => ClutchState {
+            side: ClutchSide::Drive,
+            stage: s - 1,
+        },
+        (ClutchSide::Coast, false, s) => ClutchState {
+            side: ClutchSide::Coast,
+            stage: s + 1,
+        },
+        (ClutchSide::Coast, true, 0) => ClutchState {
+            side: ClutchSide::Drive,
+            stage: 0,
+        },
+        (ClutchSide::Coast, true, s) => ClutchState {
+            side: ClutchSide::Coast,
+            stage: s - 1,
+        },
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -131,6 +207,36 @@ mod tests {
         assert!((fast - 5.0).abs() < 2e-3, "{fast}");
         let slow = torque(&c, 0.01, -100.0) - torque(&c, 0.01, 0.0);
         assert!((slow + 1.0).abs() < 1e-3, "{slow}");
+    }
+
+    #[test]
+    fn potential_is_the_integral_of_the_characteristic() {
+        let c = clutch();
+        for &g in &[0.03, 0.12, 0.45, -0.02, -0.1, -0.3] {
+            // Midpoint rule on 20000 panels of the elastic torque.
+            let n = 20000;
+            let h = g / n as f64;
+            let numeric: f64 = (0..n)
+                .map(|i| torque(&c, (i as f64 + 0.5) * h, 0.0) * h)
+                .sum();
+            let exact = potential(&c, g);
+            assert!(
+                (numeric - exact).abs() < 1e-6 * exact.abs(),
+                "{g}: {numeric} {exact}"
+            );
+        }
+    }
+
+    #[test]
+    fn intervals_and_neighbours_tile_the_axis() {
+        let c = clutch();
+        let d1 = state_at(&c, 0.1);
+        assert_eq!(interval(&c, d1), (0.05, f64::INFINITY));
+        assert_eq!(neighbour(d1, false), state_at(&c, 0.01));
+        let c0 = state_at(&c, -0.01);
+        assert_eq!(interval(&c, c0), (-0.04, 0.0));
+        assert_eq!(neighbour(c0, true), state_at(&c, 0.0));
+        assert_eq!(neighbour(c0, false), state_at(&c, -0.1));
     }
 
     #[test]

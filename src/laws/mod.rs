@@ -88,6 +88,43 @@ pub fn piece(law: &LawSpec, state: State) -> LinearPiece {
     }
 }
 
+/// Elastic strain energy of a law at deflection `delta` (zero at `delta = 0`; friction, drag and
+/// dampers store none).
+pub fn potential(law: &LawSpec, delta: f64) -> f64 {
+    match law {
+        LawSpec::Linear { stiffness, .. } => 0.5 * stiffness * delta * delta,
+        LawSpec::Backlash {
+            stiffness,
+            half_gap,
+            ..
+        } => backlash::potential(*stiffness, *half_gap, delta),
+        LawSpec::Clutch(c) => clutch_damper::potential(c, delta),
+        LawSpec::Drag { .. } => 0.0,
+    }
+}
+
+/// Range `(low, high)` of the measure in which `state` holds (infinite for a fixed law).
+#[track_caller]
+pub fn interval(law: &LawSpec, state: State) -> (f64, f64) {
+    match (law, state) {
+        (LawSpec::Backlash { half_gap, .. }, State::Mesh(m)) => backlash::interval(*half_gap, m),
+        (LawSpec::Clutch(c), State::Clutch(s)) => clutch_damper::interval(c, s),
+        (_, State::Fixed) => (f64::NEG_INFINITY, f64::INFINITY),
+        (law, state) => panic!("state {state:?} does not belong to law {law:?}"),
+    }
+}
+
+/// The state entered when the measure leaves `state` through its upper (`upward`) or lower
+/// limit.
+#[track_caller]
+pub fn neighbour(state: State, upward: bool) -> State {
+    match state {
+        State::Mesh(m) => State::Mesh(backlash::neighbour(m, upward)),
+        State::Clutch(s) => State::Clutch(clutch_damper::neighbour(s, upward)),
+        State::Fixed => panic!("a fixed law has no neighbouring state"),
+    }
+}
+
 /// M, C, K and constant forces of the assembly in one configuration, in reduced coordinates.
 #[derive(Debug, Clone)]
 pub struct LinearSystem {

@@ -1,0 +1,490 @@
+//! The linear data of one configuration in the coordinates a solver integrates in, and the
+//! Newmark operator of a step length.
+//!
+//! Pseudo-modal: coordinates are the modal amplitudes `q` of the retained modes, `x = x_s +
+//! Phi q` (reduced coordinates), where `x_s` is the configuration's zero-force deflection (the
+//! response to the piece offsets: backlash shift, clutch preloads and stage starts), so that a
+//! truncated basis still places every contact exactly; mass `I`, stiffness `diag(w^2)`,
+//! damping `Phi^T C Phi + diag(2 zeta w)`. Full: the reduced coordinates themselves with `M`,
+//! `K`, `C + M Phi diag(2 zeta w) Phi^T M` (all elastic modes) and the offsets as a force.
+
+use super::dense::{matvec, spd_inverse};
+use super::{SolverKind, TransientError};
+use crate::assembly::{Assembly, LawSpec};
+use crate::laws::{Configuration, LinearSystem, State, dense};
+use crate::modal;
+
+/// A smooth force beyond the linear piece, acting on one measure (velocity-dependent only).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) enum Smooth {
+    /// Clutch dry friction `(H/pi) atan(sigma w)` of the active stage.
+    Friction {
+        /// `H_i / pi`.
+        amplitude: f64,
+        /// sigma, s/rad.
+        sigma: f64,
+    },
+    /// Constant drag `C (2/pi) atan(s w)`.
+    Drag {
+        /// `2 C / pi`.
+        amplitude: f64,
+        /// s, s/rad.
+        smoothing: f64,
+    },
+    /// Road load `rolling (2/pi) atan(s v) + aero v|v|`.
+    Road {
+        /// Rolling force, N.
+        rolling: f64,
+        /// Aerodynamic coefficient.
+        aero: f64,
+        /// Smoothing, s/m.
+        smoothing: f64,
+    },
+}
+
+impl Smooth {
+    /// Force and its derivative with respect to the measure rate.
+    #[inline]
+    pub(crate) fn eval(&self, w: f64) -> (f64, f64) {
+        match *self {
+            Smooth::Friction { amplitude, sigma }
+            | Smooth::Drag {
+                amplitude,
+                smoothing: sigma,
+            } => {
+                let z = sigma * w;
+                (amplitude * z.atan(), amplitude * sigma / (1.0 + z * z))
+            }
+            Smooth::Road {
+                rolling,
+                aero,
+                smoothing,
+            } => (
+                crate::laws::road_load::force(rolling, aero, smoothing, w),
+                crate::laws::road_load::slope(rolling, aero, smoothing, w),
+            ),
+        }
+    }
+}
+
+/// What a smooth term acts on: a coupling's measure or a road-loaded coordinate.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) enum SmoothSource {
+    /// Coupling index.
+    Coupling(usize),
+    /// Road load index.
+    Road(usize),
+}
+
+/// The smooth force of a source in a configuration.
+pub(crate) fn smooth_law(asm: &Assembly, source: SmoothSource, cfg: &Configuration) -> Smooth {
+    match source {
+        SmoothSource::Coupling(c) => match (&asm.couplings[c].law, cfg.states[c]) {
+            (LawSpec::Clutch(cl), State::Clutch(s)) => Smooth::Friction {
+                amplitude: crate::laws::clutch_damper::hysteresis(cl, s) / std::f64::consts::PI,
+                sigma: cl.sigma(),
+            },
+            (
+                LawSpec::Drag {
+                    constant,
+                    smoothing,
+                    ..
+                },
+                _,
+            ) => Smooth::Drag {
+                amplitude: constant * std::f64::consts::FRAC_2_PI,
+                smoothing: *smoothing,
+            },
+            _ => unreachable!("smooth sources are clutches and drags"),
+        },
+        SmoothSource::Road(r) => {
+            let l = &asm.road_loads[r];
+            Smooth::Road {
+                rolling: l.rolling,
+                aero: l.aero,
+                smoothing: l.smoothing,
+            }
+        }
+    }
+}
+
+/// Reduced-coordinate vector (dense) of a smooth source's measure.
+pub(crate) fn source_vector(asm: &Assembly, source: SmoothSource) -> Vec<f64> {
+    let mut v = vec![0.0; asm.reduced_dim];
+    match source {
+        SmoothSource::Coupling(c) => {
+            for &(r, a) in &asm.couplings[c].reduced {
+                v[r] += a;
+            }
+        }
+        SmoothSource::Road(r) => asm.reduce_force(asm.road_loads[r].dof, 1.0, &mut v),
+    }
+    v
+}
+
+/// The Newmark (average acceleration) operator of one step length `h`:
+/// `S = M + h/2 C + h^2/4 K`, its inverse, `S^-1 B` and `E = h/2 B^T S^-1 B`.
+#[derive(Debug, Clone)]
+pub(crate) struct Operator {
+    pub h: f64,
+    pub sinv: Vec<f64>,
+    pub sinv_b: Vec<f64>,
+    pub e: Vec<f64>,
+}
+
+impl Operator {
+    /// An operator with room for dimension `d` and `p` smooth terms.
+    pub(crate) fn with_capacity(d: usize, p: usize) -> Operator {
+        Operator {
+            h: f64::NAN,
+            sinv: vec![0.0; d * d],
+            sinv_b: vec![0.0; d * p],
+            e: vec![0.0; p * p],
+        }
+    }
+
+    /// Fills the operator for step `h` of `basis`; `scratch` holds at least `d*d` values.
+    pub(crate) fn fill(
+        &mut self,
+        basis: &Basis,
+        h: f64,
+        scratch: &mut [f64],
+    ) -> Result<(), TransientError> {
+        let d = basis.dim;
+        let p = basis.smooth.len();
+        let s = &mut scratch[..d * d];
+        for j in 0..d {
+            for i in 0..d {
+                let idx = i + j * d;
+                let m = match &basis.mass {
+                    Some(m) => m[idx],
+                    None => f64::from(u8::from(i == j)),
+                };
+                let k = if basis.diagonal_stiffness {
+                    if i == j { basis.stiffness[i] } else { 0.0 }
+                } else {
+                    basis.stiffness[idx]
+                };
+                s[idx] = m + 0.5 * h * basis.damping[idx] + 0.25 * h * h * k;
+            }
+        }
+        spd_inverse(s, d, &mut self.sinv[..d * d])
+            .map_err(|_| TransientError::Singular { step: h })?;
+        for j in 0..p {
+            let (col, out) = (
+                &basis.nl[j * d..(j + 1) * d],
+                &mut self.sinv_b[j * d..(j + 1) * d],
+            );
+            matvec(&self.sinv[..d * d], d, d, col, out);
+        }
+        for j in 0..p {
+            for i in 0..p {
+                self.e[i + j * p] = 0.5
+                    * h
+                    * super::dense::dot(
+                        &basis.nl[i * d..(i + 1) * d],
+                        &self.sinv_b[j * d..(j + 1) * d],
+                    );
+            }
+        }
+        self.h = h;
+        Ok(())
+    }
+}
+
+/// One configuration's linear system in the solver's coordinates.
+#[derive(Debug, Clone)]
+pub(crate) struct Basis {
+    pub config: Configuration,
+    /// Number of coordinates.
+    pub dim: usize,
+    /// Pseudo-modal basis: `Phi` (n x d, column-major), `M Phi`, zero-force deflection.
+    pub phi: Vec<f64>,
+    pub mphi: Vec<f64>,
+    pub x_static: Vec<f64>,
+    /// Natural circular frequencies of the coordinates (pseudo-modal) or of all modes (full).
+    pub omega: Vec<f64>,
+    /// Mass (full solver only; the identity in modal coordinates).
+    pub mass: Option<Vec<f64>>,
+    /// Inverse mass (full solver only).
+    pub mass_inv: Option<Vec<f64>>,
+    /// Stiffness: `d` diagonal values (modal) or `d x d`.
+    pub stiffness: Vec<f64>,
+    pub diagonal_stiffness: bool,
+    /// Element dampers and modal damping, `d x d` each, and their sum.
+    pub c_elements: Vec<f64>,
+    pub c_modal: Vec<f64>,
+    pub damping: Vec<f64>,
+    /// Constant generalized force (offsets) and the unit input torque, projected.
+    pub load: Vec<f64>,
+    pub input: Vec<f64>,
+    /// `M^-1 input` in these coordinates.
+    pub minv_input: Vec<f64>,
+    /// Smooth terms: measure columns (d x p) and laws.
+    pub nl: Vec<f64>,
+    pub smooth: Vec<Smooth>,
+    /// Measure columns of every coupling (d x couplings) and their value at `q = 0`.
+    pub measure: Vec<f64>,
+    pub measure_static: Vec<f64>,
+    /// Frequency of the highest retained mode, Hz.
+    pub highest_hz: f64,
+    /// The operator of the nominal step.
+    pub op: Operator,
+}
+
+/// Builds the basis of a configuration.
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn build(
+    asm: &Assembly,
+    cfg: &Configuration,
+    kind: SolverKind,
+    retained: Retained,
+    mode_damping: &dyn Fn(usize) -> f64,
+    sources: &[(SmoothSource, Vec<f64>)],
+    step: f64,
+    scratch: &mut [f64],
+) -> Result<Basis, TransientError> {
+    let n = asm.reduced_dim;
+    let system = LinearSystem::new(asm, cfg);
+    let all = modal::solve_system(asm, &system, None)?;
+    let m = dense(n, &asm.mass_reduced);
+    let k = dense(n, &system.stiffness);
+    let c = dense(n, &system.damping);
+    let omega_all: Vec<f64> = all.eigenvalues.iter().map(|l| l.max(0.0).sqrt()).collect();
+    let rigid = all.rigid_body_count();
+    let p = sources.len();
+    let nc = asm.couplings.len();
+    // Zero-force deflection: elastic modes' response to the offset force.
+    let mut x_static = vec![0.0; n];
+    for (j, &l) in all.eigenvalues.iter().enumerate().skip(rigid) {
+        let amp: f64 = (0..n)
+            .map(|i| all.shapes[(i, j)] * system.offset_force[i])
+            .sum::<f64>()
+            / l;
+        for (i, x) in x_static.iter_mut().enumerate() {
+            *x += amp * all.shapes[(i, j)];
+        }
+    }
+    let coupling_vec = |ci: usize| {
+        let mut v = vec![0.0; n];
+        for &(r, a) in &asm.couplings[ci].reduced {
+            v[r] += a;
+        }
+        v
+    };
+    let mut input_r = vec![0.0; n];
+    asm.reduce_force(asm.input, 1.0, &mut input_r);
+
+    match kind {
+        SolverKind::PseudoModal => {
+            let count = retained
+                .count(&all.frequencies_hz())
+                .max(rigid.min(n))
+                .min(n);
+            let d = count;
+            let mut phi = vec![0.0; n * d];
+            for j in 0..d {
+                for i in 0..n {
+                    phi[i + j * n] = all.shapes[(i, j)];
+                }
+            }
+            let mut mphi = vec![0.0; n * d];
+            for j in 0..d {
+                for i in 0..n {
+                    mphi[i + j * n] = (0..n).map(|r| m[(i, r)] * phi[r + j * n]).sum();
+                }
+            }
+            let project = |v: &[f64]| -> Vec<f64> {
+                (0..d)
+                    .map(|j| (0..n).map(|i| phi[i + j * n] * v[i]).sum())
+                    .collect()
+            };
+            let omega: Vec<f64> = omega_all[..d].to_vec();
+            let stiffness: Vec<f64> = all.eigenvalues[..d].to_vec();
+            let mut c_elements = vec![0.0; d * d];
+            for b in 0..d {
+                for a in 0..d {
+                    let mut s = 0.0;
+                    for i in 0..n {
+                        let pa = phi[i + a * n];
+                        if pa == 0.0 {
+                            continue;
+                        }
+                        for r in 0..n {
+                            s += pa * c[(i, r)] * phi[r + b * n];
+                        }
+                    }
+                    c_elements[a + b * d] = s;
+                }
+            }
+            let mut c_modal = vec![0.0; d * d];
+            for j in rigid..d {
+                c_modal[j + j * d] = 2.0 * mode_damping(j - rigid) * omega[j];
+            }
+            let damping = c_elements
+                .iter()
+                .zip(&c_modal)
+                .map(|(a, b)| a + b)
+                .collect();
+            // Offsets are carried by x_static; what remains is their rigid-body part (zero
+            // for self-equilibrated couplings).
+            let mut residual = system.offset_force.clone();
+            for (i, r) in residual.iter_mut().enumerate() {
+                *r -= (0..n).map(|j| k[(i, j)] * x_static[j]).sum::<f64>();
+            }
+            let load = project(&residual);
+            let input = project(&input_r);
+            let mut nl = Vec::with_capacity(d * p);
+            for (_, v) in sources {
+                nl.extend(project(v));
+            }
+            let mut measure = Vec::with_capacity(d * nc);
+            let mut measure_static = Vec::with_capacity(nc);
+            for ci in 0..nc {
+                let v = coupling_vec(ci);
+                measure.extend(project(&v));
+                measure_static.push(super::dense::dot(&v, &x_static));
+            }
+            let highest_hz = omega.last().copied().unwrap_or(0.0) / (2.0 * std::f64::consts::PI);
+            let mut basis = Basis {
+                config: cfg.clone(),
+                dim: d,
+                phi,
+                mphi,
+                x_static,
+                omega,
+                mass: None,
+                mass_inv: None,
+                stiffness,
+                diagonal_stiffness: true,
+                c_elements,
+                c_modal,
+                damping,
+                load,
+                minv_input: input.clone(),
+                input,
+                nl,
+                smooth: sources
+                    .iter()
+                    .map(|(s, _)| smooth_law(asm, *s, cfg))
+                    .collect(),
+                measure,
+                measure_static,
+                highest_hz,
+                op: Operator::with_capacity(d, p),
+            };
+            let mut op = Operator::with_capacity(d, p);
+            op.fill(&basis, step, scratch)?;
+            basis.op = op;
+            Ok(basis)
+        }
+        SolverKind::Full => {
+            let d = n;
+            let flat = |a: &faer::Mat<f64>| -> Vec<f64> {
+                let mut v = vec![0.0; n * n];
+                for j in 0..n {
+                    for i in 0..n {
+                        v[i + j * n] = a[(i, j)];
+                    }
+                }
+                v
+            };
+            // C_modal = M Phi diag(2 zeta w) Phi^T M over the elastic modes.
+            let mut mphi_all = vec![0.0; n * n];
+            for j in 0..n {
+                for i in 0..n {
+                    mphi_all[i + j * n] = (0..n).map(|r| m[(i, r)] * all.shapes[(r, j)]).sum();
+                }
+            }
+            let mut c_modal = vec![0.0; n * n];
+            for j in rigid..n {
+                let f = 2.0 * mode_damping(j - rigid) * omega_all[j];
+                if f == 0.0 {
+                    continue;
+                }
+                for b in 0..n {
+                    let mb = f * mphi_all[b + j * n];
+                    for a in 0..n {
+                        c_modal[a + b * n] += mphi_all[a + j * n] * mb;
+                    }
+                }
+            }
+            let c_elements = flat(&c);
+            let damping = c_elements
+                .iter()
+                .zip(&c_modal)
+                .map(|(a, b)| a + b)
+                .collect();
+            let mass = flat(&m);
+            let mut mcopy = mass.clone();
+            let mut mass_inv = vec![0.0; n * n];
+            spd_inverse(&mut mcopy, n, &mut mass_inv)
+                .map_err(|i| TransientError::Singular { step: i as f64 })?;
+            let mut minv_input = vec![0.0; n];
+            matvec(&mass_inv, n, n, &input_r, &mut minv_input);
+            let mut nl = Vec::with_capacity(d * p);
+            for (_, v) in sources {
+                nl.extend_from_slice(v);
+            }
+            let mut measure = Vec::with_capacity(d * nc);
+            for ci in 0..nc {
+                measure.extend(coupling_vec(ci));
+            }
+            let highest_hz =
+                omega_all.last().copied().unwrap_or(0.0) / (2.0 * std::f64::consts::PI);
+            let mut basis = Basis {
+                config: cfg.clone(),
+                dim: d,
+                phi: Vec::new(),
+                mphi: Vec::new(),
+                x_static: vec![0.0; n],
+                omega: omega_all,
+                mass: Some(mass),
+                mass_inv: Some(mass_inv),
+                stiffness: flat(&k),
+                diagonal_stiffness: false,
+                c_elements,
+                c_modal,
+                damping,
+                load: system.offset_force.clone(),
+                input: input_r,
+                minv_input,
+                nl,
+                smooth: sources
+                    .iter()
+                    .map(|(s, _)| smooth_law(asm, *s, cfg))
+                    .collect(),
+                measure,
+                measure_static: vec![0.0; nc],
+                highest_hz,
+                op: Operator::with_capacity(d, p),
+            };
+            let mut op = Operator::with_capacity(d, p);
+            op.fill(&basis, step, scratch)?;
+            basis.op = op;
+            Ok(basis)
+        }
+    }
+}
+
+/// How many modes a pseudo-modal basis keeps.
+#[derive(Debug, Clone, Copy)]
+pub(crate) enum Retained {
+    /// The lowest `n`.
+    Count(usize),
+    /// Every mode up to this frequency, Hz.
+    UpTo(f64),
+    /// Both limits.
+    Both(usize, f64),
+}
+
+impl Retained {
+    fn count(&self, frequencies: &[f64]) -> usize {
+        let below = |f: f64| frequencies.iter().filter(|&&x| x <= f).count();
+        match *self {
+            Retained::Count(n) => n,
+            Retained::UpTo(f) => below(f),
+            Retained::Both(n, f) => n.min(below(f)),
+        }
+    }
+}

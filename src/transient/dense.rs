@@ -1,0 +1,157 @@
+//! Small dense kernels on column-major `d x d` buffers, for the time loop: they work in place on
+//! preallocated storage, so a time step never allocates.
+
+/// `out = a x` for a column-major `rows x cols` matrix.
+#[inline]
+pub(crate) fn matvec(a: &[f64], rows: usize, cols: usize, x: &[f64], out: &mut [f64]) {
+    out[..rows].iter_mut().for_each(|o| *o = 0.0);
+    for (j, &xj) in x[..cols].iter().enumerate() {
+        if xj == 0.0 {
+            continue;
+        }
+        let col = &a[j * rows..(j + 1) * rows];
+        for (o, &c) in out[..rows].iter_mut().zip(col) {
+            *o += c * xj;
+        }
+    }
+}
+
+/// `out = a^T x` for a column-major `rows x cols` matrix.
+#[inline]
+pub(crate) fn matvec_t(a: &[f64], rows: usize, cols: usize, x: &[f64], out: &mut [f64]) {
+    for (j, o) in out[..cols].iter_mut().enumerate() {
+        let col = &a[j * rows..(j + 1) * rows];
+        *o = col.iter().zip(&x[..rows]).map(|(c, x)| c * x).sum();
+    }
+}
+
+/// Dot product.
+#[inline]
+pub(crate) fn dot(a: &[f64], b: &[f64]) -> f64 {
+    a.iter().zip(b).map(|(x, y)| x * y).sum()
+}
+
+/// Inverse of a symmetric positive definite matrix by Cholesky: `a` is overwritten by the
+/// factor, `inv` receives `a^-1`. Returns the failing pivot index when `a` is not positive
+/// definite.
+pub(crate) fn spd_inverse(a: &mut [f64], d: usize, inv: &mut [f64]) -> Result<(), usize> {
+    // Lower Cholesky factor in the lower triangle (column-major: a[i + j d]).
+    for j in 0..d {
+        let mut s = a[j + j * d];
+        for k in 0..j {
+            s -= a[j + k * d] * a[j + k * d];
+        }
+        if !(s > 0.0) {
+            return Err(j);
+        }
+        let l = s.sqrt();
+        a[j + j * d] = l;
+        for i in j + 1..d {
+            let mut s = a[i + j * d];
+            for k in 0..j {
+                s -= a[i + k * d] * a[j + k * d];
+            }
+            a[i + j * d] = s / l;
+        }
+    }
+    // Solve L L^T X = I column by column.
+    for c in 0..d {
+        let x = &mut inv[c * d..(c + 1) * d];
+        x.iter_mut().for_each(|v| *v = 0.0);
+        x[c] = 1.0;
+        for i in 0..d {
+            let mut s = x[i];
+            for k in 0..i {
+                s -= a[i + k * d] * x[k];
+            }
+            x[i] = s / a[i + i * d];
+        }
+        for i in (0..d).rev() {
+            let mut s = x[i];
+            for k in i + 1..d {
+                s -= a[k + i * d] * x[k];
+            }
+            x[i] = s / a[i + i * d];
+        }
+    }
+    // Symmetrize against round-off.
+    for j in 0..d {
+        for i in j + 1..d {
+            let m = 0.5 * (inv[i + j * d] + inv[j + i * d]);
+            inv[i + j * d] = m;
+            inv[j + i * d] = m;
+        }
+    }
+    Ok(())
+}
+
+/// Solves `a x = b` in place (`b` becomes `x`) by Gaussian elimination with partial pivoting;
+/// `a` (column-major `p x p`) is destroyed. Returns false for a singular matrix.
+pub(crate) fn solve_in_place(a: &mut [f64], p: usize, b: &mut [f64]) -> bool {
+    for col in 0..p {
+        let (mut piv, mut best) = (col, a[col + col * p].abs());
+        for r in col + 1..p {
+            if a[r + col * p].abs() > best {
+                piv = r;
+                best = a[r + col * p].abs();
+            }
+        }
+        if best == 0.0 || !best.is_finite() {
+            return false;
+        }
+        if piv != col {
+            for c in 0..p {
+                a.swap(col + c * p, piv + c * p);
+            }
+            b.swap(col, piv);
+        }
+        let d = a[col + col * p];
+        for r in col + 1..p {
+            let f = a[r + col * p] / d;
+            if f != 0.0 {
+                for c in col..p {
+                    a[r + c * p] -= f * a[col + c * p];
+                }
+                b[r] -= f * b[col];
+            }
+        }
+    }
+    for r in (0..p).rev() {
+        let mut s = b[r];
+        for c in r + 1..p {
+            s -= a[r + c * p] * b[c];
+        }
+        b[r] = s / a[r + r * p];
+    }
+    true
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn inverse_and_solve_match_a_known_system() {
+        // a = [[4, 1, 0], [1, 3, 1], [0, 1, 2]]
+        let a0 = [4.0, 1.0, 0.0, 1.0, 3.0, 1.0, 0.0, 1.0, 2.0];
+        let mut a = a0;
+        let mut inv = [0.0; 9];
+        spd_inverse(&mut a, 3, &mut inv).unwrap();
+        for i in 0..3 {
+            for j in 0..3 {
+                let s: f64 = (0..3).map(|k| a0[i + k * 3] * inv[k + j * 3]).sum();
+                assert!((s - if i == j { 1.0 } else { 0.0 }).abs() < 1e-14);
+            }
+        }
+        let mut a = a0;
+        let mut b = [1.0, 2.0, 3.0];
+        assert!(solve_in_place(&mut a, 3, &mut b));
+        let mut check = [0.0; 3];
+        matvec(&a0, 3, 3, &b, &mut check);
+        for (c, e) in check.iter().zip([1.0, 2.0, 3.0]) {
+            assert!((c - e).abs() < 1e-14);
+        }
+        let mut bad = [1.0, 2.0, 2.0, 1.0];
+        assert_eq!(spd_inverse(&mut bad, 2, &mut [0.0; 4]), Err(1));
+    }
+}

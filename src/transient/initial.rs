@@ -1,0 +1,109 @@
+//! The initial state: rigid-body speeds consistent with the engine speed, and the quasi-static
+//! deflection under the initial torque and loads (eq. 11 without the elastic accelerations).
+
+use super::TransientError;
+use super::basis::{SmoothSource, smooth_law};
+use crate::assembly::Assembly;
+use crate::laws::{self, Configuration, LinearSystem, State};
+use crate::modal;
+
+/// Iterations of the configuration fixed point before giving up.
+const MAX_ITERATIONS: usize = 100;
+
+/// The initial state in reduced coordinates.
+pub(super) struct Initial {
+    pub configuration: Configuration,
+    pub angles: Vec<f64>,
+    pub speeds: Vec<f64>,
+    pub warning: Option<String>,
+}
+
+/// Consistent speeds for input speed `omega` (rad/s) and the quasi-static deflection under
+/// `torque`: `K(x) x = F - M a_rigid`, with `a_rigid` the uniform (rigid-body) acceleration of
+/// the unbalanced part of the loads, solved by a fixed point on the configuration.
+pub(super) fn quasi_static(
+    asm: &Assembly,
+    sources: &[(SmoothSource, Vec<f64>)],
+    omega: f64,
+    torque: f64,
+) -> Result<Initial, TransientError> {
+    let n = asm.reduced_dim;
+    let mut cfg = Configuration::default_for(asm);
+    let modes = modal::solve(asm, &cfg, None)?;
+    let rigid = modes.rigid_body_count();
+    let mut input = vec![0.0; n];
+    asm.reduce_force(asm.input, 1.0, &mut input);
+    // The rigid-body motion of least kinetic energy with the input at omega: other free
+    // sub-systems stand still.
+    let c: Vec<f64> = (0..rigid)
+        .map(|k| (0..n).map(|i| input[i] * modes.shapes[(i, k)]).sum())
+        .collect();
+    let norm: f64 = c.iter().map(|x| x * x).sum();
+    let mut speeds = vec![0.0; n];
+    if norm > 0.0 {
+        for (k, ck) in c.iter().enumerate() {
+            for (i, s) in speeds.iter_mut().enumerate() {
+                *s += omega * ck / norm * modes.shapes[(i, k)];
+            }
+        }
+    }
+    // Forces at those speeds: torque, element dampers and smooth forces.
+    let system = LinearSystem::new(asm, &cfg);
+    let mut force: Vec<f64> = input.iter().map(|x| x * torque).collect();
+    for &(i, j, cij) in &system.damping {
+        force[i] -= cij * speeds[j];
+    }
+    for (source, v) in sources {
+        let w: f64 = v.iter().zip(&speeds).map(|(a, b)| a * b).sum();
+        let (g, _) = smooth_law(asm, *source, &cfg).eval(w);
+        for (f, a) in force.iter_mut().zip(v) {
+            *f -= a * g;
+        }
+    }
+    let mut warning = None;
+    let mut angles = vec![0.0; n];
+    let mut seen: Vec<Configuration> = Vec::new();
+    for iteration in 0..=MAX_ITERATIONS {
+        let system = LinearSystem::new(asm, &cfg);
+        let modes = modal::solve_system(asm, &system, None)?;
+        let rigid = modes.rigid_body_count();
+        angles.iter_mut().for_each(|x| *x = 0.0);
+        for (k, &l) in modes.eigenvalues.iter().enumerate().skip(rigid) {
+            let amp: f64 = (0..n)
+                .map(|i| modes.shapes[(i, k)] * (force[i] + system.offset_force[i]))
+                .sum::<f64>()
+                / l;
+            for (i, x) in angles.iter_mut().enumerate() {
+                *x += amp * modes.shapes[(i, k)];
+            }
+        }
+        let states: Vec<State> = asm
+            .couplings
+            .iter()
+            .map(|c| {
+                let d: f64 = c.reduced.iter().map(|&(r, a)| a * angles[r]).sum();
+                laws::state_at(&c.law, d)
+            })
+            .collect();
+        let next = Configuration { states };
+        if next == cfg {
+            break;
+        }
+        if iteration == MAX_ITERATIONS || seen.contains(&next) {
+            warning = Some(format!(
+                "the quasi-static initial state did not settle on one configuration (last {}); \
+                 the run starts from it",
+                cfg.describe(asm)
+            ));
+            break;
+        }
+        seen.push(cfg);
+        cfg = next;
+    }
+    Ok(Initial {
+        configuration: cfg,
+        angles,
+        speeds,
+        warning,
+    })
+}

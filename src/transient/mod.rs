@@ -1,0 +1,1061 @@
+//! Transient response of the non-linear driveline: pseudo-modal Newmark integration with
+//! switching bases (paper eq. 13-14) and a full-coordinate reference integrator.
+//!
+//! Both integrators use the average-acceleration Newmark scheme on the piecewise-linear system of
+//! the current [`Configuration`] plus the smooth forces beyond its linear piece (clutch dry
+//! friction, constant drag, road load), which depend only on velocities. The implicit equation
+//! of a step is solved by an exact Newton method reduced to the `p` measures those forces act on
+//! (Schur complement of the precomputed Newmark operator), so a step costs a few
+//! matrix-vector products. When a clutch stage or a mesh contact changes inside a step, the
+//! crossing time is located on the cubic Hermite interpolant of the measure, the step is cut
+//! there, the state is carried to the basis of the new configuration (M-orthogonal projection,
+//! bases cached by configuration) and the step is finished.
+#![forbid(unsafe_code)]
+
+mod basis;
+mod dense;
+mod initial;
+pub mod scenario;
+mod state;
+
+pub use state::SimulatorState;
+
+use crate::assembly::{Assembly, AssemblyError, LawSpec};
+use crate::laws::{self, Configuration, State};
+use crate::model::Model;
+use basis::{Basis, Operator, Retained, SmoothSource};
+use dense::{dot, matvec, matvec_t};
+use std::collections::HashMap;
+
+/// Which integrator to use.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum SolverKind {
+    /// Newmark in the basis of the lowest modes of the current configuration (eq. 13-14).
+    PseudoModal,
+    /// Newmark in all reduced coordinates (reference).
+    Full,
+}
+
+/// Options of a transient simulation.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SolverOptions {
+    /// Integrator.
+    pub solver: SolverKind,
+    /// Internal time step, s.
+    pub step: f64,
+    /// Number of retained modes (pseudo-modal; rigid-body modes included).
+    pub modes: Option<usize>,
+    /// Retain the modes up to this frequency, Hz (pseudo-modal; with `modes`, both limits).
+    pub max_frequency_hz: Option<f64>,
+    /// Damping ratio on every elastic mode (rigid-body modes undamped).
+    pub modal_damping: f64,
+}
+
+impl Default for SolverOptions {
+    /// Pseudo-modal, step 1e-4 s, 20 modes, 6 % modal damping (the paper's value, 5.1.2).
+    fn default() -> SolverOptions {
+        SolverOptions {
+            solver: SolverKind::PseudoModal,
+            step: 1e-4,
+            modes: Some(20),
+            max_frequency_hz: None,
+            modal_damping: 0.06,
+        }
+    }
+}
+
+/// Errors of the transient layer.
+#[derive(Debug, thiserror::Error)]
+pub enum TransientError {
+    /// The model does not assemble.
+    #[error(transparent)]
+    Assembly(#[from] AssemblyError),
+    /// The eigen solution of a configuration failed.
+    #[error(transparent)]
+    Modal(#[from] crate::modal::ModalError),
+    /// An option is out of range.
+    #[error("solver option '{field}': {reason}")]
+    Option {
+        /// Option name.
+        field: &'static str,
+        /// What is wrong.
+        reason: String,
+    },
+    /// An input value is NaN or infinite.
+    #[error("{what} is not finite ({value})")]
+    NotFinite {
+        /// Which input.
+        what: &'static str,
+        /// The value.
+        value: f64,
+    },
+    /// `step` was called before `initialize`.
+    #[error("the simulator is not initialized (call initialize first)")]
+    NotInitialized,
+    /// The Newmark operator is singular.
+    #[error("the Newmark operator of step {step} s is not positive definite")]
+    Singular {
+        /// Step length.
+        step: f64,
+    },
+    /// The Newton iteration of a step did not converge.
+    #[error("the Newton iteration did not converge at t = {time} s")]
+    NoConvergence {
+        /// Time of the step.
+        time: f64,
+    },
+    /// A state buffer is corrupt or belongs to another simulator.
+    #[error("simulator state: {0}")]
+    State(String),
+}
+
+/// Energy bookkeeping of a run (J), for verification.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct EnergyBalance {
+    /// Work done by the engine torque since `initialize`.
+    pub engine_work: f64,
+    /// Kinetic energy now.
+    pub kinetic: f64,
+    /// Strain energy of every coupling now (piecewise characteristics, preloads included).
+    pub strain: f64,
+    /// Dissipated by element dampers.
+    pub viscous: f64,
+    /// Dissipated by modal damping.
+    pub modal: f64,
+    /// Dissipated by clutch dry friction (hysteresis).
+    pub hysteresis: f64,
+    /// Dissipated by constant drag torques.
+    pub drag: f64,
+    /// Dissipated by road load.
+    pub road_load: f64,
+}
+
+impl EnergyBalance {
+    /// `engine_work - (kinetic + strain + dissipated)` relative to the initial energy state.
+    pub fn residual(&self, initial: &EnergyBalance) -> f64 {
+        self.engine_work
+            - (self.kinetic - initial.kinetic)
+            - (self.strain - initial.strain)
+            - self.viscous
+            - self.modal
+            - self.hysteresis
+            - self.drag
+            - self.road_load
+    }
+}
+
+/// Maximum configuration switches inside one step before the step is accepted as it is.
+const MAX_SWITCHES_PER_STEP: usize = 64;
+
+/// A transient simulation of one model. It owns its assembly and the cache of bases; all
+/// workspaces of a step are allocated in [`Simulator::new`] (a basis is built, and allocates,
+/// the first time its configuration is entered).
+#[derive(Debug)]
+pub struct Simulator {
+    assembly: Assembly,
+    options: SolverOptions,
+    mode_damping: Vec<f64>,
+    sources: Vec<(SmoothSource, Vec<f64>)>,
+    switching: Vec<usize>,
+    bases: Vec<Basis>,
+    lookup: HashMap<Configuration, usize>,
+    key: Configuration,
+    current: usize,
+    initialized: bool,
+    steps: u64,
+    torque: f64,
+    q: Vec<f64>,
+    v: Vec<f64>,
+    a: Vec<f64>,
+    g: Vec<f64>,
+    ws: Workspace,
+    scratch_op: Operator,
+    switches: u64,
+    warnings: Vec<String>,
+    track_energy: bool,
+    energy: EnergyBalance,
+}
+
+#[derive(Debug, Clone)]
+struct Workspace {
+    q0: Vec<f64>,
+    v0: Vec<f64>,
+    a0: Vec<f64>,
+    g0: Vec<f64>,
+    vp: Vec<f64>,
+    qp: Vec<f64>,
+    r: Vec<f64>,
+    y: Vec<f64>,
+    t: Vec<f64>,
+    x: Vec<f64>,
+    xd: Vec<f64>,
+    w: Vec<f64>,
+    w0: Vec<f64>,
+    gd: Vec<f64>,
+    res: Vec<f64>,
+    delta: Vec<f64>,
+    jac: Vec<f64>,
+    scratch: Vec<f64>,
+}
+
+impl Simulator {
+    /// Assembles the model and prepares the workspaces.
+    pub fn new(model: &Model, options: SolverOptions) -> Result<Simulator, TransientError> {
+        if !(options.step > 0.0 && options.step.is_finite()) {
+            return Err(TransientError::Option {
+                field: "step",
+                reason: format!("must be a positive number of seconds, got {}", options.step),
+            });
+        }
+        if !(options.modal_damping >= 0.0 && options.modal_damping.is_finite()) {
+            return Err(TransientError::Option {
+                field: "modal_damping",
+                reason: format!("must be >= 0, got {}", options.modal_damping),
+            });
+        }
+        if options.modes == Some(0) {
+            return Err(TransientError::Option {
+                field: "modes",
+                reason: "at least one mode must be retained".into(),
+            });
+        }
+        if let Some(f) = options.max_frequency_hz
+            && !(f > 0.0)
+        {
+            return Err(TransientError::Option {
+                field: "max_frequency",
+                reason: format!("must be a positive frequency in Hz, got {f}"),
+            });
+        }
+        let assembly = Assembly::new(model)?;
+        let n = assembly.reduced_dim;
+        let mut sources = Vec::new();
+        for (ci, c) in assembly.couplings.iter().enumerate() {
+            let smooth = match &c.law {
+                LawSpec::Clutch(cl) => cl
+                    .drive
+                    .iter()
+                    .chain(&cl.coast)
+                    .any(|s| s.hysteresis != 0.0),
+                LawSpec::Drag { constant, .. } => *constant != 0.0,
+                _ => false,
+            };
+            if smooth {
+                let s = SmoothSource::Coupling(ci);
+                sources.push((s, basis::source_vector(&assembly, s)));
+            }
+        }
+        for (ri, r) in assembly.road_loads.iter().enumerate() {
+            if r.rolling != 0.0 || r.aero != 0.0 {
+                let s = SmoothSource::Road(ri);
+                sources.push((s, basis::source_vector(&assembly, s)));
+            }
+        }
+        let switching = assembly
+            .couplings
+            .iter()
+            .enumerate()
+            .filter(|(_, c)| matches!(c.law, LawSpec::Clutch(_) | LawSpec::Backlash { .. }))
+            .map(|(i, _)| i)
+            .collect();
+        let p = sources.len();
+        let key = Configuration::default_for(&assembly);
+        let v = |len: usize| vec![0.0; len];
+        let ws = Workspace {
+            q0: v(n),
+            v0: v(n),
+            a0: v(n),
+            g0: v(p),
+            vp: v(n),
+            qp: v(n),
+            r: v(n),
+            y: v(n),
+            t: v(n),
+            x: v(n),
+            xd: v(n),
+            w: v(p),
+            w0: v(p),
+            gd: v(p),
+            res: v(p),
+            delta: v(p),
+            jac: v(p * p),
+            scratch: v(n * n),
+        };
+        Ok(Simulator {
+            assembly,
+            options,
+            mode_damping: Vec::new(),
+            sources,
+            switching,
+            bases: Vec::new(),
+            lookup: HashMap::new(),
+            key,
+            current: 0,
+            initialized: false,
+            steps: 0,
+            torque: 0.0,
+            q: v(n),
+            v: v(n),
+            a: v(n),
+            g: v(p),
+            ws,
+            scratch_op: Operator::with_capacity(n, p),
+            switches: 0,
+            warnings: Vec::new(),
+            track_energy: false,
+            energy: EnergyBalance::default(),
+        })
+    }
+
+    /// Damping ratios per elastic mode, in ascending order of frequency of each configuration
+    /// (modes beyond the list use `modal_damping`). Clears the cache of bases; call it before
+    /// [`Simulator::initialize`].
+    pub fn set_mode_damping(&mut self, ratios: &[f64]) -> Result<(), TransientError> {
+        if let Some(z) = ratios.iter().find(|z| !(**z >= 0.0 && z.is_finite())) {
+            return Err(TransientError::Option {
+                field: "modal_damping",
+                reason: format!("every ratio must be >= 0, got {z}"),
+            });
+        }
+        self.mode_damping = ratios.to_vec();
+        self.bases.clear();
+        self.lookup.clear();
+        self.initialized = false;
+        Ok(())
+    }
+
+    /// Turns the energy bookkeeping on or off (off by default; it costs about one more
+    /// matrix-vector product per step).
+    pub fn track_energy(&mut self, on: bool) {
+        self.track_energy = on;
+    }
+
+    /// Sets t = 0, every node at the rigid-body speed consistent with `initial_rpm` at the
+    /// input node, and the deflections of the quasi-static state under `engine_torque` and the
+    /// loads at that speed (uniform acceleration when they do not balance).
+    pub fn initialize(
+        &mut self,
+        initial_rpm: f64,
+        engine_torque: f64,
+    ) -> Result<(), TransientError> {
+        for (what, value) in [
+            ("initial rpm", initial_rpm),
+            ("engine torque", engine_torque),
+        ] {
+            if !value.is_finite() {
+                return Err(TransientError::NotFinite { what, value });
+            }
+        }
+        let omega = initial_rpm * std::f64::consts::PI / 30.0;
+        let init = initial::quasi_static(&self.assembly, &self.sources, omega, engine_torque)?;
+        if let Some(w) = &init.warning {
+            self.warn(w.clone());
+        }
+        self.steps = 0;
+        self.switches = 0;
+        self.torque = engine_torque;
+        self.enter(&init.configuration)?;
+        self.set_full_state(&init.angles, &init.speeds);
+        self.recompute_acceleration();
+        self.energy = EnergyBalance::default();
+        self.initialized = true;
+        Ok(())
+    }
+
+    /// Advances one internal step of `options.step` with the engine torque held at
+    /// `engine_torque` over the step.
+    pub fn step(&mut self, engine_torque: f64) -> Result<(), TransientError> {
+        if !self.initialized {
+            return Err(TransientError::NotInitialized);
+        }
+        if !engine_torque.is_finite() {
+            return Err(TransientError::NotFinite {
+                what: "engine torque",
+                value: engine_torque,
+            });
+        }
+        if engine_torque != self.torque {
+            // The equation at the start of the step with the new held torque.
+            let b = &self.bases[self.current];
+            let change = engine_torque - self.torque;
+            for (a, m) in self.a[..b.dim].iter_mut().zip(&b.minv_input) {
+                *a += m * change;
+            }
+            self.torque = engine_torque;
+        }
+        let dt = self.options.step;
+        let mut remaining = dt;
+        let mut nominal = true;
+        for _ in 0..=MAX_SWITCHES_PER_STEP {
+            self.save();
+            self.advance(remaining, nominal)?;
+            let Some((coupling, s, next)) = self.first_crossing(remaining) else {
+                break;
+            };
+            self.restore_saved();
+            let h1 = s * remaining;
+            if h1 > 1e-12 * dt {
+                self.advance(h1, false)?;
+            }
+            self.switch(coupling, next)?;
+            remaining -= h1;
+            nominal = false;
+            if remaining <= 1e-12 * dt {
+                break;
+            }
+        }
+        self.steps += 1;
+        Ok(())
+    }
+
+    /// Simulated time, s.
+    pub fn time(&self) -> f64 {
+        self.steps as f64 * self.options.step
+    }
+
+    /// Number of steps taken since `initialize`.
+    pub fn steps(&self) -> u64 {
+        self.steps
+    }
+
+    /// Angle (rad) or displacement (m) of a full coordinate ([`Assembly::dofs`]).
+    #[track_caller]
+    pub fn angle(&self, dof: usize) -> f64 {
+        self.full_value(dof, &self.q, true)
+    }
+
+    /// Speed (rad/s) or velocity (m/s) of a full coordinate.
+    #[track_caller]
+    pub fn speed(&self, dof: usize) -> f64 {
+        self.full_value(dof, &self.v, false)
+    }
+
+    /// Torque of a model element, N·m (force, N, for translational springs and tyres); NaN for
+    /// a rigid element. A shaft reports the torque of its first segment (at its first node).
+    #[track_caller]
+    pub fn element_output(&self, element: usize) -> f64 {
+        assert!(element < self.assembly.element_names.len(), "element index");
+        match self
+            .assembly
+            .couplings
+            .iter()
+            .position(|c| c.element == element)
+        {
+            Some(ci) => {
+                let (d, dd) = self.measure(ci);
+                let c = &self.assembly.couplings[ci];
+                laws::force(&c.law, d, dd) * c.output_scale
+            }
+            None => f64::NAN,
+        }
+    }
+
+    /// Measure and its rate of a coupling.
+    pub fn measure(&self, coupling: usize) -> (f64, f64) {
+        let b = &self.bases[self.current];
+        let col = &b.measure[coupling * b.dim..(coupling + 1) * b.dim];
+        (
+            dot(col, &self.q[..b.dim]) + b.measure_static[coupling],
+            dot(col, &self.v[..b.dim]),
+        )
+    }
+
+    /// The assembly.
+    pub fn assembly(&self) -> &Assembly {
+        &self.assembly
+    }
+
+    /// The options.
+    pub fn options(&self) -> &SolverOptions {
+        &self.options
+    }
+
+    /// The current configuration.
+    pub fn configuration(&self) -> &Configuration {
+        &self.bases[self.current].config
+    }
+
+    /// Number of configuration switches since `initialize`.
+    pub fn switches(&self) -> u64 {
+        self.switches
+    }
+
+    /// Number of bases built and cached.
+    pub fn basis_count(&self) -> usize {
+        self.bases.len()
+    }
+
+    /// Number of coordinates integrated in the current basis.
+    pub fn basis_dim(&self) -> usize {
+        self.bases[self.current].dim
+    }
+
+    /// Frequencies (Hz) of the modes of the current basis (pseudo-modal: the retained ones).
+    pub fn basis_frequencies_hz(&self) -> Vec<f64> {
+        self.bases[self.current]
+            .omega
+            .iter()
+            .map(|w| w / (2.0 * std::f64::consts::PI))
+            .collect()
+    }
+
+    /// Warnings collected so far (step too long for the highest retained mode, ...).
+    pub fn warnings(&self) -> &[String] {
+        &self.warnings
+    }
+
+    /// The energy bookkeeping (dissipation terms only accumulate while tracking is on).
+    pub fn energy(&self) -> EnergyBalance {
+        let n = self.assembly.reduced_dim;
+        let mut e = self.energy;
+        let mut x = vec![0.0; n];
+        let mut xd = vec![0.0; n];
+        self.to_full(&self.q, &mut x, true);
+        self.to_full(&self.v, &mut xd, false);
+        let mut kinetic = 0.0;
+        for &(i, j, m) in &self.assembly.mass_reduced {
+            kinetic += 0.5 * xd[i] * m * xd[j];
+        }
+        e.kinetic = kinetic;
+        e.strain = self
+            .assembly
+            .couplings
+            .iter()
+            .map(|c| {
+                let d: f64 = c.reduced.iter().map(|&(r, a)| a * x[r]).sum();
+                laws::potential(&c.law, d)
+            })
+            .sum();
+        e
+    }
+
+    /// A copy of the dynamic state, for bit-exact replay.
+    pub fn snapshot(&self) -> SimulatorState {
+        let d = self.bases.get(self.current).map_or(0, |b| b.dim);
+        SimulatorState {
+            reduced_dim: self.assembly.reduced_dim as u32,
+            couplings: self.assembly.couplings.len() as u32,
+            initialized: self.initialized,
+            steps: self.steps,
+            torque: self.torque,
+            switches: self.switches,
+            configuration: if self.initialized {
+                self.bases[self.current].config.states.clone()
+            } else {
+                Vec::new()
+            },
+            q: self.q[..d].to_vec(),
+            v: self.v[..d].to_vec(),
+            a: self.a[..d].to_vec(),
+            g: self.g.clone(),
+            energy: [
+                self.energy.engine_work,
+                self.energy.viscous,
+                self.energy.modal,
+                self.energy.hysteresis,
+                self.energy.drag,
+                self.energy.road_load,
+            ],
+        }
+    }
+
+    /// Restores a snapshot of this simulator (same model and options).
+    pub fn restore(&mut self, s: &SimulatorState) -> Result<(), TransientError> {
+        if s.reduced_dim as usize != self.assembly.reduced_dim
+            || s.couplings as usize != self.assembly.couplings.len()
+            || s.g.len() != self.sources.len()
+        {
+            return Err(TransientError::State(
+                "the state belongs to a different model".into(),
+            ));
+        }
+        if !s.initialized {
+            self.initialized = false;
+            return Ok(());
+        }
+        let cfg = Configuration {
+            states: s.configuration.clone(),
+        };
+        if cfg.states.len() != self.assembly.couplings.len()
+            || cfg
+                .states
+                .iter()
+                .zip(&self.assembly.couplings)
+                .any(|(st, c)| !state_fits(&c.law, *st))
+        {
+            return Err(TransientError::State(
+                "the configuration does not fit the model".into(),
+            ));
+        }
+        self.enter(&cfg)?;
+        let d = self.bases[self.current].dim;
+        if s.q.len() != d || s.v.len() != d || s.a.len() != d {
+            return Err(TransientError::State(
+                "the basis dimension differs (other solver options)".into(),
+            ));
+        }
+        self.q[..d].copy_from_slice(&s.q);
+        self.v[..d].copy_from_slice(&s.v);
+        self.a[..d].copy_from_slice(&s.a);
+        self.g.copy_from_slice(&s.g);
+        self.steps = s.steps;
+        self.torque = s.torque;
+        self.switches = s.switches;
+        let [w, vi, mo, hy, dr, ro] = s.energy;
+        self.energy = EnergyBalance {
+            engine_work: w,
+            viscous: vi,
+            modal: mo,
+            hysteresis: hy,
+            drag: dr,
+            road_load: ro,
+            ..EnergyBalance::default()
+        };
+        self.initialized = true;
+        Ok(())
+    }
+
+    // ---- internals ------------------------------------------------------------------------
+
+    fn warn(&mut self, message: String) {
+        if !self.warnings.contains(&message) {
+            self.warnings.push(message);
+        }
+    }
+
+    /// Makes `cfg` the current configuration, building its basis on first use.
+    fn enter(&mut self, cfg: &Configuration) -> Result<(), TransientError> {
+        self.current = match self.lookup.get(cfg) {
+            Some(&i) => i,
+            None => self.build(cfg)?,
+        };
+        Ok(())
+    }
+
+    fn build(&mut self, cfg: &Configuration) -> Result<usize, TransientError> {
+        let retained = match (self.options.modes, self.options.max_frequency_hz) {
+            (Some(n), Some(f)) => Retained::Both(n, f),
+            (None, Some(f)) => Retained::UpTo(f),
+            (Some(n), None) => Retained::Count(n),
+            (None, None) => Retained::Count(usize::MAX),
+        };
+        let ratios = self.mode_damping.clone();
+        let default = self.options.modal_damping;
+        let damping = move |k: usize| ratios.get(k).copied().unwrap_or(default);
+        let b = basis::build(
+            &self.assembly,
+            cfg,
+            self.options.solver,
+            retained,
+            &damping,
+            &self.sources,
+            self.options.step,
+            &mut self.ws.scratch,
+        )?;
+        let dt = self.options.step;
+        if b.highest_hz > 0.0 && dt > 0.1 / b.highest_hz {
+            let what = match self.options.solver {
+                SolverKind::PseudoModal => "retained",
+                SolverKind::Full => "model's",
+            };
+            let worst = self
+                .bases
+                .iter()
+                .map(|x| x.highest_hz)
+                .fold(b.highest_hz, f64::max);
+            self.warnings.retain(|w| !w.starts_with("step "));
+            self.warn(format!(
+                "step {dt} s is longer than a tenth of the period of the highest {what} mode \
+                 ({worst:.1} Hz, T/10 = {:.3e} s): that mode's period is elongated by the \
+                 Newmark scheme",
+                0.1 / worst
+            ));
+        }
+        self.bases.push(b);
+        let i = self.bases.len() - 1;
+        self.lookup.insert(cfg.clone(), i);
+        Ok(i)
+    }
+
+    /// Full reduced coordinates from the basis coordinates (`with_static`: add `x_s`).
+    fn to_full(&self, coords: &[f64], out: &mut [f64], with_static: bool) {
+        let b = &self.bases[self.current];
+        let n = self.assembly.reduced_dim;
+        match self.options.solver {
+            SolverKind::Full => out[..n].copy_from_slice(&coords[..n]),
+            SolverKind::PseudoModal => {
+                matvec(&b.phi, n, b.dim, coords, out);
+                if with_static {
+                    for (o, s) in out[..n].iter_mut().zip(&b.x_static) {
+                        *o += s;
+                    }
+                }
+            }
+        }
+    }
+
+    fn full_value(&self, dof: usize, coords: &[f64], with_static: bool) -> f64 {
+        let b = &self.bases[self.current];
+        let row = &self.assembly.transform[dof];
+        let n = self.assembly.reduced_dim;
+        row.iter()
+            .map(|&(r, t)| {
+                let value = match self.options.solver {
+                    SolverKind::Full => coords[r],
+                    SolverKind::PseudoModal => {
+                        let mut s = if with_static { b.x_static[r] } else { 0.0 };
+                        for k in 0..b.dim {
+                            s += b.phi[r + k * n] * coords[k];
+                        }
+                        s
+                    }
+                };
+                t * value
+            })
+            .sum()
+    }
+
+    /// Sets the state from full reduced coordinates in the current basis.
+    fn set_full_state(&mut self, x: &[f64], xd: &[f64]) {
+        let b = &self.bases[self.current];
+        let n = self.assembly.reduced_dim;
+        match self.options.solver {
+            SolverKind::Full => {
+                self.q[..n].copy_from_slice(&x[..n]);
+                self.v[..n].copy_from_slice(&xd[..n]);
+            }
+            SolverKind::PseudoModal => {
+                for (t, (xi, s)) in self.ws.t.iter_mut().zip(x.iter().zip(&b.x_static)) {
+                    *t = xi - s;
+                }
+                matvec_t(&b.mphi, n, b.dim, &self.ws.t, &mut self.q);
+                matvec_t(&b.mphi, n, b.dim, xd, &mut self.v);
+            }
+        }
+    }
+
+    /// Smooth forces at the current velocities, into `self.g` (derivatives into `ws.gd`).
+    fn smooth_forces(&mut self) {
+        let b = &self.bases[self.current];
+        let d = b.dim;
+        for (j, law) in b.smooth.iter().enumerate() {
+            let w = dot(&b.nl[j * d..(j + 1) * d], &self.v[..d]);
+            let (g, gd) = law.eval(w);
+            self.g[j] = g;
+            self.ws.gd[j] = gd;
+        }
+    }
+
+    /// Acceleration from the equation of motion at the current state and held torque.
+    fn recompute_acceleration(&mut self) {
+        self.smooth_forces();
+        let b = &self.bases[self.current];
+        let d = b.dim;
+        let r = &mut self.ws.r;
+        for i in 0..d {
+            r[i] = b.load[i] + b.input[i] * self.torque;
+        }
+        matvec(&b.damping, d, d, &self.v, &mut self.ws.y);
+        for i in 0..d {
+            r[i] -= self.ws.y[i];
+        }
+        if b.diagonal_stiffness {
+            for i in 0..d {
+                r[i] -= b.stiffness[i] * self.q[i];
+            }
+        } else {
+            matvec(&b.stiffness, d, d, &self.q, &mut self.ws.y);
+            for i in 0..d {
+                r[i] -= self.ws.y[i];
+            }
+        }
+        for (j, &g) in self.g.iter().enumerate() {
+            let col = &b.nl[j * d..(j + 1) * d];
+            for i in 0..d {
+                r[i] -= col[i] * g;
+            }
+        }
+        match &b.mass_inv {
+            Some(minv) => matvec(minv, d, d, r, &mut self.a),
+            None => self.a[..d].copy_from_slice(&r[..d]),
+        }
+    }
+
+    fn save(&mut self) {
+        let d = self.bases[self.current].dim;
+        self.ws.q0[..d].copy_from_slice(&self.q[..d]);
+        self.ws.v0[..d].copy_from_slice(&self.v[..d]);
+        self.ws.a0[..d].copy_from_slice(&self.a[..d]);
+        self.ws.g0.copy_from_slice(&self.g);
+    }
+
+    fn restore_saved(&mut self) {
+        let d = self.bases[self.current].dim;
+        self.q[..d].copy_from_slice(&self.ws.q0[..d]);
+        self.v[..d].copy_from_slice(&self.ws.v0[..d]);
+        self.a[..d].copy_from_slice(&self.ws.a0[..d]);
+        self.g.copy_from_slice(&self.ws.g0);
+    }
+
+    /// One Newmark step of length `h` in the current configuration.
+    fn advance(&mut self, h: f64, nominal: bool) -> Result<(), TransientError> {
+        if !nominal {
+            let b = &self.bases[self.current];
+            self.scratch_op.fill(b, h, &mut self.ws.scratch)?;
+        }
+        let b = &self.bases[self.current];
+        let op = if nominal { &b.op } else { &self.scratch_op };
+        let d = b.dim;
+        let p = b.smooth.len();
+        let ws = &mut self.ws;
+        // Predictors.
+        for i in 0..d {
+            ws.vp[i] = self.v[i] + 0.5 * h * self.a[i];
+            ws.qp[i] = self.q[i] + h * self.v[i] + 0.25 * h * h * self.a[i];
+        }
+        // r = load + input tau - C vp - K qp
+        matvec(&b.damping, d, d, &ws.vp, &mut ws.r);
+        if b.diagonal_stiffness {
+            for i in 0..d {
+                ws.r[i] =
+                    b.load[i] + b.input[i] * self.torque - ws.r[i] - b.stiffness[i] * ws.qp[i];
+            }
+        } else {
+            matvec(&b.stiffness, d, d, &ws.qp, &mut ws.t);
+            for i in 0..d {
+                ws.r[i] = b.load[i] + b.input[i] * self.torque - ws.r[i] - ws.t[i];
+            }
+        }
+        matvec(&op.sinv, d, d, &ws.r, &mut ws.y);
+        // Smooth forces: solve w + E g(w) = w0 by Newton on the p measures.
+        if p > 0 {
+            for i in 0..d {
+                ws.t[i] = ws.vp[i] + 0.5 * h * ws.y[i];
+            }
+            matvec_t(&b.nl, d, p, &ws.t, &mut ws.w0);
+            // Start from the linear predictor corrected by the forces of the last step.
+            matvec(&op.e, p, p, &self.g, &mut ws.res);
+            for j in 0..p {
+                ws.w[j] = ws.w0[j] - ws.res[j];
+            }
+            let scale = ws.w0.iter().fold(1.0f64, |m, x| m.max(x.abs()));
+            let mut converged = false;
+            let residual = |ws: &mut Workspace, g: &mut [f64], w: &[f64]| -> f64 {
+                for j in 0..p {
+                    let (gj, dj) = b.smooth[j].eval(w[j]);
+                    g[j] = gj;
+                    ws.gd[j] = dj;
+                }
+                matvec(&op.e, p, p, g, &mut ws.res);
+                let mut norm = 0.0f64;
+                for j in 0..p {
+                    ws.res[j] += w[j] - ws.w0[j];
+                    norm = norm.max(ws.res[j].abs());
+                }
+                norm
+            };
+            let mut wv = std::mem::take(&mut ws.w);
+            let mut norm = residual(ws, &mut self.g, &wv);
+            for _ in 0..60 {
+                if norm <= 1e-13 * scale {
+                    converged = true;
+                    break;
+                }
+                // J = I + E diag(gd)
+                for c in 0..p {
+                    for r in 0..p {
+                        ws.jac[r + c * p] =
+                            op.e[r + c * p] * ws.gd[c] + f64::from(u8::from(r == c));
+                    }
+                }
+                for j in 0..p {
+                    ws.delta[j] = -ws.res[j];
+                }
+                if !dense::solve_in_place(&mut ws.jac, p, &mut ws.delta) {
+                    break;
+                }
+                let mut lambda = 1.0;
+                let mut trial = 0;
+                loop {
+                    for j in 0..p {
+                        wv[j] += lambda * ws.delta[j];
+                    }
+                    let new_norm = residual(ws, &mut self.g, &wv);
+                    if new_norm < norm || trial >= 30 {
+                        norm = new_norm;
+                        break;
+                    }
+                    for j in 0..p {
+                        wv[j] -= lambda * ws.delta[j];
+                    }
+                    lambda *= 0.5;
+                    trial += 1;
+                }
+            }
+            ws.w = wv;
+            if !converged && norm > 1e-9 * scale {
+                return Err(TransientError::NoConvergence {
+                    time: self.steps as f64 * self.options.step,
+                });
+            }
+        }
+        // a1 = y - S^-1 B g
+        for (j, &g) in self.g.iter().enumerate() {
+            let col = &op.sinv_b[j * d..(j + 1) * d];
+            for i in 0..d {
+                ws.y[i] -= col[i] * g;
+            }
+        }
+        if self.track_energy {
+            // Increments: dx = h/2 (v0 + v1), with v1 = vp + h/2 a1.
+            for i in 0..d {
+                let v1 = ws.vp[i] + 0.5 * h * ws.y[i];
+                ws.t[i] = 0.5 * (self.v[i] + v1); // mean velocity
+            }
+            matvec(&b.c_elements, d, d, &ws.t, &mut ws.r);
+            self.energy.viscous += h * dot(&ws.t[..d], &ws.r[..d]);
+            matvec(&b.c_modal, d, d, &ws.t, &mut ws.r);
+            self.energy.modal += h * dot(&ws.t[..d], &ws.r[..d]);
+            self.energy.engine_work += h * self.torque * dot(&b.input[..d], &ws.t[..d]);
+            for j in 0..p {
+                let dm = h * dot(&b.nl[j * d..(j + 1) * d], &ws.t[..d]);
+                let work = 0.5 * (ws.g0[j] + self.g[j]) * dm;
+                match self.sources[j].0 {
+                    SmoothSource::Road(_) => self.energy.road_load += work,
+                    SmoothSource::Coupling(c) => match self.assembly.couplings[c].law {
+                        LawSpec::Clutch(_) => self.energy.hysteresis += work,
+                        _ => self.energy.drag += work,
+                    },
+                }
+            }
+        }
+        for i in 0..d {
+            self.a[i] = ws.y[i];
+            self.v[i] = ws.vp[i] + 0.5 * h * ws.y[i];
+            self.q[i] = ws.qp[i] + 0.25 * h * h * ws.y[i];
+        }
+        Ok(())
+    }
+
+    /// The earliest coupling leaving its state during the step just taken (from the saved
+    /// state to the current one), with the step fraction of the crossing and the new state.
+    fn first_crossing(&self, h: f64) -> Option<(usize, f64, State)> {
+        let b = &self.bases[self.current];
+        let d = b.dim;
+        let mut best: Option<(usize, f64, State)> = None;
+        for &ci in &self.switching {
+            let col = &b.measure[ci * d..(ci + 1) * d];
+            let d1 = dot(col, &self.q[..d]) + b.measure_static[ci];
+            let state = b.config.states[ci];
+            let (lo, hi) = laws::interval(&self.assembly.couplings[ci].law, state);
+            let upward = if d1 > hi {
+                true
+            } else if d1 < lo {
+                false
+            } else {
+                continue;
+            };
+            let bound = if upward { hi } else { lo };
+            let d0 = dot(col, &self.ws.q0[..d]) + b.measure_static[ci];
+            let r0 = h * dot(col, &self.ws.v0[..d]);
+            let r1 = h * dot(col, &self.v[..d]);
+            let s = crossing(d0 - bound, r0, d1 - bound, r1);
+            if best.is_none_or(|(_, bs, _)| s < bs) {
+                best = Some((ci, s, laws::neighbour(state, upward)));
+            }
+        }
+        best
+    }
+
+    /// Changes one coupling's state, carrying the state to the new basis.
+    fn switch(&mut self, coupling: usize, next: State) -> Result<(), TransientError> {
+        self.switches += 1;
+        let n = self.assembly.reduced_dim;
+        let mut key = std::mem::replace(&mut self.key, Configuration { states: Vec::new() });
+        key.states
+            .clone_from(&self.bases[self.current].config.states);
+        key.states[coupling] = next;
+        match self.options.solver {
+            SolverKind::Full => {
+                self.enter(&key)?;
+            }
+            SolverKind::PseudoModal => {
+                let mut x = std::mem::take(&mut self.ws.x);
+                let mut xd = std::mem::take(&mut self.ws.xd);
+                self.to_full(&self.q, &mut x, true);
+                self.to_full(&self.v, &mut xd, false);
+                self.enter(&key)?;
+                self.set_full_state(&x[..n], &xd[..n]);
+                self.ws.x = x;
+                self.ws.xd = xd;
+            }
+        }
+        self.key = key;
+        self.recompute_acceleration();
+        Ok(())
+    }
+}
+
+fn state_fits(law: &LawSpec, state: State) -> bool {
+    match (law, state) {
+        (LawSpec::Backlash { .. }, State::Mesh(_)) => true,
+        (LawSpec::Clutch(c), State::Clutch(s)) => match s.side {
+            laws::ClutchSide::Drive => s.stage < c.drive.len(),
+            laws::ClutchSide::Coast => s.stage < c.coast.len(),
+        },
+        (LawSpec::Linear { .. } | LawSpec::Drag { .. }, State::Fixed) => true,
+        _ => false,
+    }
+}
+
+/// First root in (0, 1] of the cubic Hermite interpolant with values `f0` (inside, the sign of
+/// the state's side), `f1` (outside) and end slopes `r0`, `r1` (already times the step).
+fn crossing(f0: f64, r0: f64, f1: f64, r1: f64) -> f64 {
+    let p = |s: f64| {
+        let s2 = s * s;
+        let s3 = s2 * s;
+        (2.0 * s3 - 3.0 * s2 + 1.0) * f0
+            + (s3 - 2.0 * s2 + s) * r0
+            + (-2.0 * s3 + 3.0 * s2) * f1
+            + (s3 - s2) * r1
+    };
+    if f0 * f1 > 0.0 || f0 == 0.0 {
+        // Started on the boundary (or outside after round-off): switch at once.
+        return 0.0;
+    }
+    // The first sign change on a grid of eight, then bisection.
+    let (mut lo, mut hi) = (0.0, 1.0);
+    let mut prev = f0;
+    for k in 1..=8 {
+        let s = k as f64 / 8.0;
+        let v = if k == 8 { f1 } else { p(s) };
+        if v == 0.0 || (v > 0.0) != (prev > 0.0) {
+            lo = (k - 1) as f64 / 8.0;
+            hi = s;
+            break;
+        }
+        prev = v;
+    }
+    let sign0 = p(lo) > 0.0;
+    for _ in 0..60 {
+        let mid = 0.5 * (lo + hi);
+        if (p(mid) > 0.0) == sign0 {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+    }
+    hi
+}
+
+#[cfg(test)]
+mod tests {
+    #[test]
+    fn hermite_crossing_of_a_cubic_is_exact() {
+        // f(s) = s^3 - 0.125: root 0.5; f(0) = -0.125, f'(0) = 0, f(1) = 0.875, f'(1) = 3.
+        let s = super::crossing(-0.125, 0.0, 0.875, 3.0);
+        assert!((s - 0.5).abs() < 1e-15);
+        // Linear: root at 0.25.
+        assert!((super::crossing(-1.0, 4.0, 3.0, 4.0) - 0.25).abs() < 1e-15);
+    }
+}

@@ -1,0 +1,214 @@
+//! The simulator's dynamic state and its versioned byte format.
+//!
+//! Layout (little endian): magic `b"DLSS"`, format version `u32`, payload length `u64`, payload,
+//! FNV-1a 64-bit checksum of everything before it. The payload holds the dimensions (to reject
+//! a state of another model), the step count, held torque, switch count, configuration (one
+//! tag byte and one stage byte per coupling), the basis coordinates, velocities, accelerations,
+//! smooth forces and the energy accumulators.
+
+use super::TransientError;
+use crate::laws::{ClutchSide, ClutchState, MeshState, State};
+
+const MAGIC: &[u8; 4] = b"DLSS";
+const VERSION: u32 = 1;
+
+/// A copy of a [`super::Simulator`]'s dynamic state (the cached bases are not part of it: they
+/// are rebuilt identically from the configuration).
+#[derive(Clone, Debug, PartialEq)]
+pub struct SimulatorState {
+    pub(super) reduced_dim: u32,
+    pub(super) couplings: u32,
+    pub(super) initialized: bool,
+    pub(super) steps: u64,
+    pub(super) torque: f64,
+    pub(super) switches: u64,
+    pub(super) configuration: Vec<State>,
+    pub(super) q: Vec<f64>,
+    pub(super) v: Vec<f64>,
+    pub(super) a: Vec<f64>,
+    pub(super) g: Vec<f64>,
+    pub(super) energy: [f64; 6],
+}
+
+fn fnv1a(bytes: &[u8]) -> u64 {
+    bytes.iter().fold(0xcbf2_9ce4_8422_2325u64, |h, &b| {
+        (h ^ u64::from(b)).wrapping_mul(0x0000_0100_0000_01b3)
+    })
+}
+
+fn state_tag(s: State) -> (u8, u8) {
+    match s {
+        State::Fixed => (0, 0),
+        State::Clutch(ClutchState {
+            side: ClutchSide::Drive,
+            stage,
+        }) => (1, stage as u8),
+        State::Clutch(ClutchState {
+            side: ClutchSide::Coast,
+            stage,
+        }) => (2, stage as u8),
+        State::Mesh(MeshState::Drive) => (3, 0),
+        State::Mesh(MeshState::Open) => (4, 0),
+        State::Mesh(MeshState::Coast) => (5, 0),
+    }
+}
+
+fn tag_state(tag: u8, stage: u8) -> Option<State> {
+    let stage = usize::from(stage);
+    Some(match tag {
+        0 => State::Fixed,
+        1 => State::Clutch(ClutchState {
+            side: ClutchSide::Drive,
+            stage,
+        }),
+        2 => State::Clutch(ClutchState {
+            side: ClutchSide::Coast,
+            stage,
+        }),
+        3 => State::Mesh(MeshState::Drive),
+        4 => State::Mesh(MeshState::Open),
+        5 => State::Mesh(MeshState::Coast),
+        _ => return None,
+    })
+}
+
+struct Reader<'a> {
+    bytes: &'a [u8],
+    at: usize,
+}
+
+impl Reader<'_> {
+    fn take(&mut self, n: usize) -> Result<&[u8], TransientError> {
+        let end = self.at.checked_add(n).filter(|&e| e <= self.bytes.len());
+        let end = end.ok_or_else(|| TransientError::State("the buffer is truncated".into()))?;
+        let out = &self.bytes[self.at..end];
+        self.at = end;
+        Ok(out)
+    }
+    fn u8(&mut self) -> Result<u8, TransientError> {
+        Ok(self.take(1)?[0])
+    }
+    fn u32(&mut self) -> Result<u32, TransientError> {
+        Ok(u32::from_le_bytes(
+            self.take(4)?.try_into().expect("4 bytes"),
+        ))
+    }
+    fn u64(&mut self) -> Result<u64, TransientError> {
+        Ok(u64::from_le_bytes(
+            self.take(8)?.try_into().expect("8 bytes"),
+        ))
+    }
+    fn f64(&mut self) -> Result<f64, TransientError> {
+        Ok(f64::from_bits(self.u64()?))
+    }
+    fn vec(&mut self) -> Result<Vec<f64>, TransientError> {
+        let n = self.u32()? as usize;
+        if n > self.bytes.len() / 8 {
+            return Err(TransientError::State(
+                "a vector length is out of range".into(),
+            ));
+        }
+        (0..n).map(|_| self.f64()).collect()
+    }
+}
+
+impl SimulatorState {
+    /// Serializes the state in the versioned format.
+    pub fn to_bytes(&self) -> Vec<u8> {
+        let mut p = Vec::new();
+        p.extend_from_slice(&self.reduced_dim.to_le_bytes());
+        p.extend_from_slice(&self.couplings.to_le_bytes());
+        p.push(u8::from(self.initialized));
+        p.extend_from_slice(&self.steps.to_le_bytes());
+        p.extend_from_slice(&self.torque.to_bits().to_le_bytes());
+        p.extend_from_slice(&self.switches.to_le_bytes());
+        p.extend_from_slice(&(self.configuration.len() as u32).to_le_bytes());
+        for s in &self.configuration {
+            let (t, st) = state_tag(*s);
+            p.push(t);
+            p.push(st);
+        }
+        for v in [&self.q, &self.v, &self.a, &self.g] {
+            p.extend_from_slice(&(v.len() as u32).to_le_bytes());
+            for x in v.iter() {
+                p.extend_from_slice(&x.to_bits().to_le_bytes());
+            }
+        }
+        for x in self.energy {
+            p.extend_from_slice(&x.to_bits().to_le_bytes());
+        }
+        let mut out = Vec::with_capacity(p.len() + 24);
+        out.extend_from_slice(MAGIC);
+        out.extend_from_slice(&VERSION.to_le_bytes());
+        out.extend_from_slice(&(p.len() as u64).to_le_bytes());
+        out.extend_from_slice(&p);
+        let sum = fnv1a(&out);
+        out.extend_from_slice(&sum.to_le_bytes());
+        out
+    }
+
+    /// Reads a state written by [`SimulatorState::to_bytes`], rejecting a buffer with another
+    /// magic, version, length or checksum.
+    pub fn from_bytes(bytes: &[u8]) -> Result<SimulatorState, TransientError> {
+        let bad = |m: &str| TransientError::State(m.to_string());
+        if bytes.len() < 24 || &bytes[..4] != MAGIC {
+            return Err(bad("not a Driveline simulator state (bad magic)"));
+        }
+        let version = u32::from_le_bytes(bytes[4..8].try_into().expect("4 bytes"));
+        if version != VERSION {
+            return Err(TransientError::State(format!(
+                "state format version {version}, this build reads version {VERSION}"
+            )));
+        }
+        let len = u64::from_le_bytes(bytes[8..16].try_into().expect("8 bytes"));
+        if len != (bytes.len() - 24) as u64 {
+            return Err(bad("the payload length does not match the buffer"));
+        }
+        let body = &bytes[..bytes.len() - 8];
+        let sum = u64::from_le_bytes(bytes[bytes.len() - 8..].try_into().expect("8 bytes"));
+        if fnv1a(body) != sum {
+            return Err(bad("checksum mismatch (corrupted buffer)"));
+        }
+        let mut r = Reader {
+            bytes: &body[16..],
+            at: 0,
+        };
+        let reduced_dim = r.u32()?;
+        let couplings = r.u32()?;
+        let initialized = r.u8()? != 0;
+        let steps = r.u64()?;
+        let torque = r.f64()?;
+        let switches = r.u64()?;
+        let nc = r.u32()? as usize;
+        if nc != couplings as usize {
+            return Err(bad("the configuration length does not match"));
+        }
+        let mut configuration = Vec::with_capacity(nc);
+        for _ in 0..nc {
+            let (t, st) = (r.u8()?, r.u8()?);
+            configuration.push(tag_state(t, st).ok_or_else(|| bad("unknown state tag"))?);
+        }
+        let (q, v, a, g) = (r.vec()?, r.vec()?, r.vec()?, r.vec()?);
+        let mut energy = [0.0; 6];
+        for e in &mut energy {
+            *e = r.f64()?;
+        }
+        if r.at != r.bytes.len() {
+            return Err(bad("trailing bytes in the payload"));
+        }
+        Ok(SimulatorState {
+            reduced_dim,
+            couplings,
+            initialized,
+            steps,
+            torque,
+            switches,
+            configuration,
+            q,
+            v,
+            a,
+            g,
+            energy,
+        })
+    }
+}
