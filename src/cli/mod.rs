@@ -1,6 +1,7 @@
 //! Command-line interface: one module per subcommand.
 
 mod modal;
+mod transient;
 
 use anyhow::Context;
 use driveline::model::Model;
@@ -18,12 +19,15 @@ pub struct Cli {
 enum Command {
     /// Natural frequencies, mode shapes and energy distribution of one configuration.
     Modal(modal::Args),
+    /// Time response to a scenario: non-linear pseudo-modal or full-coordinate Newmark.
+    Transient(transient::Args),
 }
 
 /// Runs the chosen subcommand.
 pub fn run(cli: Cli) -> anyhow::Result<()> {
     match cli.command {
         Command::Modal(args) => modal::run(args),
+        Command::Transient(args) => transient::run(args),
     }
 }
 

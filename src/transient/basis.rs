@@ -226,6 +226,11 @@ pub(crate) struct Basis {
     /// Measure columns of every coupling (d x couplings) and their value at `q = 0`.
     pub measure: Vec<f64>,
     pub measure_static: Vec<f64>,
+    /// Residual flexibility of the dropped modes (pseudo-modal; zero when every mode is kept):
+    /// per coupling, the static measure of a unit input torque, and (couplings x p, row-major)
+    /// of a unit force of each smooth term (mode-acceleration correction of the measures).
+    pub resid_input: Vec<f64>,
+    pub resid_nl: Vec<f64>,
     /// Frequency of the highest retained mode, Hz.
     pub highest_hz: f64,
     /// The operator of the nominal step.
@@ -345,10 +350,32 @@ pub(crate) fn build(
                 measure.extend(project(&v));
                 measure_static.push(super::dense::dot(&v, &x_static));
             }
+            // Residual flexibility R = sum over the dropped elastic modes of phi phi^T / w^2.
+            let mut resid_input = vec![0.0; nc];
+            let mut resid_nl = vec![0.0; nc * p];
+            for j in d.max(rigid)..n {
+                let col = |v: &[f64]| -> f64 { (0..n).map(|i| all.shapes[(i, j)] * v[i]).sum() };
+                let l = all.eigenvalues[j];
+                let fin = col(&input_r) / l;
+                let fnl: Vec<f64> = sources.iter().map(|(_, v)| col(v) / l).collect();
+                for ci in 0..nc {
+                    let m: f64 = asm.couplings[ci]
+                        .reduced
+                        .iter()
+                        .map(|&(r, a)| a * all.shapes[(r, j)])
+                        .sum();
+                    resid_input[ci] += m * fin;
+                    for (jj, f) in fnl.iter().enumerate() {
+                        resid_nl[ci * p + jj] += m * f;
+                    }
+                }
+            }
             let highest_hz = omega.last().copied().unwrap_or(0.0) / (2.0 * std::f64::consts::PI);
             let mut basis = Basis {
                 config: cfg.clone(),
                 dim: d,
+                resid_input,
+                resid_nl,
                 phi,
                 mphi,
                 x_static,
@@ -435,6 +462,8 @@ pub(crate) fn build(
             let mut basis = Basis {
                 config: cfg.clone(),
                 dim: d,
+                resid_input: vec![0.0; nc],
+                resid_nl: vec![0.0; nc * p],
                 phi: Vec::new(),
                 mphi: Vec::new(),
                 x_static: vec![0.0; n],

@@ -15,8 +15,15 @@
 mod basis;
 mod dense;
 mod initial;
+pub mod run;
 pub mod scenario;
 mod state;
+
+pub use run::{Oscillation, Recording, RunOutput, oscillation, run};
+pub use scenario::{
+    EngineOrder, Excitation, MeanTorque, ModalDamping, Scenario, ScenarioError, Summary,
+    SummaryKind,
+};
 
 pub use state::SimulatorState;
 
@@ -450,14 +457,23 @@ impl Simulator {
         }
     }
 
-    /// Measure and its rate of a coupling.
+    /// Measure and its rate of a coupling (pseudo-modal: with the static response of the
+    /// dropped modes to the current torque and smooth forces).
     pub fn measure(&self, coupling: usize) -> (f64, f64) {
         let b = &self.bases[self.current];
         let col = &b.measure[coupling * b.dim..(coupling + 1) * b.dim];
         (
-            dot(col, &self.q[..b.dim]) + b.measure_static[coupling],
+            self.measure_at(b, coupling, &self.q, &self.g),
             dot(col, &self.v[..b.dim]),
         )
+    }
+
+    #[inline]
+    fn measure_at(&self, b: &Basis, coupling: usize, q: &[f64], g: &[f64]) -> f64 {
+        let col = &b.measure[coupling * b.dim..(coupling + 1) * b.dim];
+        let p = g.len();
+        dot(col, &q[..b.dim]) + b.measure_static[coupling] + b.resid_input[coupling] * self.torque
+            - dot(&b.resid_nl[coupling * p..(coupling + 1) * p], g)
     }
 
     /// The assembly.
@@ -945,7 +961,7 @@ impl Simulator {
         let mut best: Option<(usize, f64, State)> = None;
         for &ci in &self.switching {
             let col = &b.measure[ci * d..(ci + 1) * d];
-            let d1 = dot(col, &self.q[..d]) + b.measure_static[ci];
+            let d1 = self.measure_at(b, ci, &self.q, &self.g);
             let state = b.config.states[ci];
             let (lo, hi) = laws::interval(&self.assembly.couplings[ci].law, state);
             let upward = if d1 > hi {
@@ -956,7 +972,7 @@ impl Simulator {
                 continue;
             };
             let bound = if upward { hi } else { lo };
-            let d0 = dot(col, &self.ws.q0[..d]) + b.measure_static[ci];
+            let d0 = self.measure_at(b, ci, &self.ws.q0, &self.ws.g0);
             let r0 = h * dot(col, &self.ws.v0[..d]);
             let r1 = h * dot(col, &self.v[..d]);
             let s = crossing(d0 - bound, r0, d1 - bound, r1);
@@ -984,10 +1000,27 @@ impl Simulator {
                 let mut xd = std::mem::take(&mut self.ws.xd);
                 self.to_full(&self.q, &mut x, true);
                 self.to_full(&self.v, &mut xd, false);
+                let (before, rate_before) = self.measure(coupling);
                 self.enter(&key)?;
                 self.set_full_state(&x[..n], &xd[..n]);
                 self.ws.x = x;
                 self.ws.xd = xd;
+                // A truncated basis does not represent the old state exactly: restore the
+                // switching measure and its rate by the smallest change of the coordinates,
+                // so that the crossing just located is not undone by the projection (zero
+                // when every mode is retained).
+                let (after, rate_after) = self.measure(coupling);
+                let b = &self.bases[self.current];
+                let d = b.dim;
+                let col = &b.measure[coupling * d..(coupling + 1) * d];
+                let norm = dot(col, col);
+                if norm > 0.0 {
+                    let (fq, fv) = ((before - after) / norm, (rate_before - rate_after) / norm);
+                    for i in 0..d {
+                        self.q[i] += fq * col[i];
+                        self.v[i] += fv * col[i];
+                    }
+                }
             }
         }
         self.key = key;

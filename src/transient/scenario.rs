@@ -1,1 +1,602 @@
-//! Scenario files (`driveline-scenario/1`).
+//! Scenario files (`driveline-scenario/1`, TOML): duration, step, output spacing, initial
+//! speed, solver choice and the engine torque (mean torque, constant or tabulated, plus engine
+//! orders at the crank angle), and which measurement the summary reports.
+//!
+//! Extensions of the DESIGN.md format: `model` (model file relative to the scenario, used when
+//! the command line names none), `max_frequency`, `modal_damping` as a list (one ratio per
+//! elastic mode), `[excitation] mean_torque_file` (CSV of time, torque) and `[summary]`.
+
+use super::{SolverKind, SolverOptions};
+use crate::model::{Model, NodeKind};
+use serde::Deserialize;
+use std::path::{Path, PathBuf};
+
+/// The only format string this version reads.
+pub const SCENARIO_FORMAT: &str = "driveline-scenario/1";
+
+/// A scenario file that cannot be read or is not valid; each names the file and the field.
+#[derive(Debug, thiserror::Error)]
+pub enum ScenarioError {
+    /// The file could not be read.
+    #[error("{file}: cannot read the scenario file: {source}")]
+    Io {
+        /// Scenario file.
+        file: String,
+        /// The I/O error.
+        source: std::io::Error,
+    },
+    /// Not valid TOML, a wrong value type, a missing or an unknown field.
+    #[error("{file}: {message}")]
+    Syntax {
+        /// Scenario file.
+        file: String,
+        /// Parser message (names the field).
+        message: String,
+    },
+    /// A field holds a value that is not allowed.
+    #[error("{file}: field '{field}': {reason}")]
+    Invalid {
+        /// Scenario file.
+        file: String,
+        /// Field name (dotted for tables: `excitation.node`).
+        field: String,
+        /// What is wrong.
+        reason: String,
+    },
+}
+
+/// Mean engine torque: constant or a table of (time s, N·m), linearly interpolated and held
+/// constant outside the table.
+#[derive(Debug, Clone, PartialEq)]
+pub enum MeanTorque {
+    /// Constant torque, N·m.
+    Constant(f64),
+    /// (time, torque) rows, times strictly increasing.
+    Table(Vec<(f64, f64)>),
+}
+
+/// One engine order: `amplitude sin(order crank_angle + phase)`.
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct EngineOrder {
+    /// Order (multiple of the crank speed); 2 is the firing order of a four-cylinder engine.
+    pub order: f64,
+    /// Amplitude, N·m.
+    pub amplitude: f64,
+    /// Phase, rad.
+    #[serde(default)]
+    pub phase: f64,
+}
+
+/// The engine torque law.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Excitation {
+    /// Node where the torque acts (None: the model's input node).
+    pub node: Option<String>,
+    /// Mean torque.
+    pub mean: MeanTorque,
+    /// Engine orders.
+    pub orders: Vec<EngineOrder>,
+}
+
+impl Excitation {
+    /// Mean torque at time `t`.
+    pub fn mean_at(&self, t: f64) -> f64 {
+        match &self.mean {
+            MeanTorque::Constant(c) => *c,
+            MeanTorque::Table(rows) => {
+                let first = rows[0];
+                let last = rows[rows.len() - 1];
+                if t <= first.0 {
+                    return first.1;
+                }
+                if t >= last.0 {
+                    return last.1;
+                }
+                let i = rows.partition_point(|r| r.0 <= t);
+                let (a, b) = (rows[i - 1], rows[i]);
+                a.1 + (b.1 - a.1) * (t - a.0) / (b.0 - a.0)
+            }
+        }
+    }
+
+    /// Engine torque at time `t` and crank angle `angle` (rad): mean plus orders.
+    pub fn torque(&self, t: f64, angle: f64) -> f64 {
+        self.mean_at(t)
+            + self
+                .orders
+                .iter()
+                .map(|o| o.amplitude * (o.order * angle + o.phase).sin())
+                .sum::<f64>()
+    }
+
+    /// Time after which the mean torque no longer changes (0 for a constant).
+    pub fn settled_after(&self) -> f64 {
+        match &self.mean {
+            MeanTorque::Constant(_) => 0.0,
+            MeanTorque::Table(rows) => rows[rows.len() - 1].0,
+        }
+    }
+}
+
+/// Which measurement the summary reports.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum SummaryKind {
+    /// Only the general figures.
+    None,
+    /// Surging: frequency of the oscillation of a node's speed vs the first elastic mode.
+    Surging,
+    /// Run-up / back-out / disengagement: speeds at the phase boundaries.
+    Backout,
+    /// Idle rattle: impacts per second and largest impact force of each backlash mesh.
+    Rattle,
+}
+
+/// The `[summary]` table.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Summary {
+    /// Measurement.
+    pub kind: SummaryKind,
+    /// Nodes whose speed is measured (surging: the first; default: the input node).
+    pub nodes: Vec<String>,
+    /// Start of the measurement window, s (default: when the mean torque settles).
+    pub from: Option<f64>,
+    /// Phase boundaries, s (back-out).
+    pub times: Vec<f64>,
+}
+
+/// Modal damping of a scenario.
+#[derive(Debug, Clone, PartialEq)]
+pub enum ModalDamping {
+    /// One ratio for every elastic mode.
+    Uniform(f64),
+    /// One ratio per elastic mode in ascending frequency (the last repeats).
+    PerMode(Vec<f64>),
+}
+
+/// A validated scenario.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Scenario {
+    /// Where it came from, for messages.
+    pub file: String,
+    /// Model file named by the scenario (resolved against the scenario's directory).
+    pub model: Option<PathBuf>,
+    /// Simulated time, s.
+    pub duration: f64,
+    /// Internal step, s.
+    pub step: f64,
+    /// CSV row spacing, s (a multiple of `step`).
+    pub output_interval: f64,
+    /// Engine speed at t = 0, rpm.
+    pub initial_rpm: f64,
+    /// Solver (None: pseudo-modal unless the command line says otherwise).
+    pub solver: Option<SolverKind>,
+    /// Retained modes.
+    pub modes: Option<usize>,
+    /// Retain modes up to this frequency, Hz.
+    pub max_frequency: Option<f64>,
+    /// Modal damping.
+    pub modal_damping: ModalDamping,
+    /// Engine torque.
+    pub excitation: Excitation,
+    /// Summary measurement.
+    pub summary: Summary,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct Raw {
+    format: String,
+    #[serde(default)]
+    model: Option<String>,
+    duration: f64,
+    step: f64,
+    #[serde(default)]
+    output_interval: Option<f64>,
+    #[serde(default)]
+    initial_rpm: f64,
+    #[serde(default)]
+    solver: Option<String>,
+    #[serde(default)]
+    modes: Option<i64>,
+    #[serde(default)]
+    max_frequency: Option<f64>,
+    #[serde(default)]
+    modal_damping: Option<toml::Value>,
+    #[serde(default)]
+    excitation: Option<RawExcitation>,
+    #[serde(default)]
+    summary: Option<RawSummary>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawExcitation {
+    #[serde(default)]
+    node: Option<String>,
+    #[serde(default)]
+    mean_torque: Option<toml::Value>,
+    #[serde(default)]
+    mean_torque_file: Option<String>,
+    #[serde(default)]
+    orders: Vec<EngineOrder>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawSummary {
+    #[serde(default)]
+    kind: Option<String>,
+    #[serde(default)]
+    nodes: Vec<String>,
+    #[serde(default)]
+    from: Option<f64>,
+    #[serde(default)]
+    times: Vec<f64>,
+}
+
+impl Scenario {
+    /// Reads and validates a scenario file.
+    pub fn from_path(path: &Path) -> Result<Scenario, ScenarioError> {
+        let file = path.display().to_string();
+        let text = std::fs::read_to_string(path).map_err(|source| ScenarioError::Io {
+            file: file.clone(),
+            source,
+        })?;
+        Scenario::from_toml_str(&text, &file, path.parent())
+    }
+
+    /// Parses and validates TOML text; `file` names it in messages, `dir` resolves relative
+    /// paths (model, torque table).
+    pub fn from_toml_str(
+        text: &str,
+        file: &str,
+        dir: Option<&Path>,
+    ) -> Result<Scenario, ScenarioError> {
+        let syntax = |message: String| ScenarioError::Syntax {
+            file: file.to_string(),
+            message,
+        };
+        let invalid = |field: &str, reason: String| ScenarioError::Invalid {
+            file: file.to_string(),
+            field: field.to_string(),
+            reason,
+        };
+        let table: toml::Table = toml::from_str(text).map_err(|e| syntax(e.to_string()))?;
+        let format = table.get("format").and_then(|v| v.as_str()).unwrap_or("");
+        if format != SCENARIO_FORMAT {
+            return Err(invalid(
+                "format",
+                format!("expected \"{SCENARIO_FORMAT}\", found \"{format}\""),
+            ));
+        }
+        let raw: Raw = toml::Value::Table(table)
+            .try_into()
+            .map_err(|e: toml::de::Error| syntax(e.message().trim().to_string()))?;
+        let _ = &raw.format;
+        let resolve = |p: &str| match dir {
+            Some(d) => d.join(p),
+            None => PathBuf::from(p),
+        };
+        let positive = |field: &str, x: f64| {
+            if x > 0.0 && x.is_finite() {
+                Ok(x)
+            } else {
+                Err(invalid(
+                    field,
+                    format!("must be a positive number, got {x}"),
+                ))
+            }
+        };
+        let step = positive("step", raw.step)?;
+        let duration = positive("duration", raw.duration)?;
+        let output_interval = match raw.output_interval {
+            None => step,
+            Some(oi) => {
+                let oi = positive("output_interval", oi)?;
+                let k = (oi / step).round();
+                if k < 1.0 || (k * step - oi).abs() > 1e-9 * oi {
+                    return Err(invalid(
+                        "output_interval",
+                        format!("{oi} s is not a multiple of the step {step} s"),
+                    ));
+                }
+                oi
+            }
+        };
+        if !(raw.initial_rpm.is_finite()) {
+            return Err(invalid("initial_rpm", "must be a finite number".into()));
+        }
+        let solver = match raw.solver.as_deref() {
+            None => None,
+            Some("pseudo-modal") => Some(SolverKind::PseudoModal),
+            Some("full") => Some(SolverKind::Full),
+            Some(other) => {
+                return Err(invalid(
+                    "solver",
+                    format!("expected \"pseudo-modal\" or \"full\", found \"{other}\""),
+                ));
+            }
+        };
+        let modes = match raw.modes {
+            None => None,
+            Some(m) if m >= 1 => Some(m as usize),
+            Some(m) => return Err(invalid("modes", format!("must be at least 1, got {m}"))),
+        };
+        let max_frequency = raw
+            .max_frequency
+            .map(|f| positive("max_frequency", f))
+            .transpose()?;
+        let ratio = |x: &toml::Value| -> Result<f64, ScenarioError> {
+            let z = x
+                .as_float()
+                .or_else(|| x.as_integer().map(|i| i as f64))
+                .ok_or_else(|| invalid("modal_damping", "expected a number".into()))?;
+            if z >= 0.0 && z.is_finite() {
+                Ok(z)
+            } else {
+                Err(invalid("modal_damping", format!("must be >= 0, got {z}")))
+            }
+        };
+        let modal_damping = match &raw.modal_damping {
+            None => ModalDamping::Uniform(0.06),
+            Some(toml::Value::Array(list)) if !list.is_empty() => {
+                ModalDamping::PerMode(list.iter().map(ratio).collect::<Result<_, _>>()?)
+            }
+            Some(v) => ModalDamping::Uniform(ratio(v)?),
+        };
+        let ex = raw.excitation.unwrap_or(RawExcitation {
+            node: None,
+            mean_torque: None,
+            mean_torque_file: None,
+            orders: Vec::new(),
+        });
+        let number = |v: &toml::Value| v.as_float().or_else(|| v.as_integer().map(|i| i as f64));
+        let mean = match (&ex.mean_torque, &ex.mean_torque_file) {
+            (Some(_), Some(_)) => {
+                return Err(invalid(
+                    "excitation.mean_torque_file",
+                    "give either mean_torque or mean_torque_file, not both".into(),
+                ));
+            }
+            (None, None) => MeanTorque::Constant(0.0),
+            (Some(toml::Value::Array(rows)), None) => {
+                let mut table = Vec::new();
+                for (i, row) in rows.iter().enumerate() {
+                    let pair = row
+                        .as_array()
+                        .filter(|r| r.len() == 2)
+                        .and_then(|r| Some((number(&r[0])?, number(&r[1])?)));
+                    let pair = pair.ok_or_else(|| {
+                        invalid(
+                            "excitation.mean_torque",
+                            format!("row {}: expected [time, torque]", i + 1),
+                        )
+                    })?;
+                    table.push(pair);
+                }
+                MeanTorque::Table(table)
+            }
+            (Some(v), None) => MeanTorque::Constant(number(v).ok_or_else(|| {
+                invalid(
+                    "excitation.mean_torque",
+                    "expected a number or a table [[time, torque], ...]".into(),
+                )
+            })?),
+            (None, Some(path)) => {
+                let p = resolve(path);
+                let text = std::fs::read_to_string(&p).map_err(|e| {
+                    invalid(
+                        "excitation.mean_torque_file",
+                        format!("cannot read {}: {e}", p.display()),
+                    )
+                })?;
+                MeanTorque::Table(read_csv_table(&text).map_err(|reason| {
+                    invalid(
+                        "excitation.mean_torque_file",
+                        format!("{}: {reason}", p.display()),
+                    )
+                })?)
+            }
+        };
+        if let MeanTorque::Table(rows) = &mean {
+            let field = if ex.mean_torque_file.is_some() {
+                "excitation.mean_torque_file"
+            } else {
+                "excitation.mean_torque"
+            };
+            if rows.is_empty() {
+                return Err(invalid(field, "the table is empty".into()));
+            }
+            if rows.iter().any(|r| !r.0.is_finite() || !r.1.is_finite()) {
+                return Err(invalid(field, "every value must be finite".into()));
+            }
+            if let Some(w) = rows.windows(2).position(|w| w[1].0 <= w[0].0) {
+                return Err(invalid(
+                    field,
+                    format!("times must increase (row {})", w + 2),
+                ));
+            }
+        } else if let MeanTorque::Constant(c) = mean
+            && !c.is_finite()
+        {
+            return Err(invalid("excitation.mean_torque", "must be finite".into()));
+        }
+        for (i, o) in ex.orders.iter().enumerate() {
+            if ![o.order, o.amplitude, o.phase]
+                .iter()
+                .all(|x| x.is_finite())
+            {
+                return Err(invalid(
+                    "excitation.orders",
+                    format!("entry {}: values must be finite", i + 1),
+                ));
+            }
+        }
+        let raw_summary = raw.summary.unwrap_or(RawSummary {
+            kind: None,
+            nodes: Vec::new(),
+            from: None,
+            times: Vec::new(),
+        });
+        let kind = match raw_summary.kind.as_deref() {
+            None | Some("none") => SummaryKind::None,
+            Some("surging") => SummaryKind::Surging,
+            Some("backout") => SummaryKind::Backout,
+            Some("rattle") => SummaryKind::Rattle,
+            Some(other) => {
+                return Err(invalid(
+                    "summary.kind",
+                    format!(
+                        "expected \"none\", \"surging\", \"backout\" or \"rattle\", found \"{other}\""
+                    ),
+                ));
+            }
+        };
+        if let Some(f) = raw_summary.from
+            && !(f >= 0.0 && f < duration)
+        {
+            return Err(invalid(
+                "summary.from",
+                format!("must lie in [0, duration), got {f}"),
+            ));
+        }
+        if raw_summary.times.windows(2).any(|w| w[1] <= w[0])
+            || raw_summary
+                .times
+                .iter()
+                .any(|t| !(*t > 0.0 && *t < duration))
+        {
+            return Err(invalid(
+                "summary.times",
+                "times must increase and lie inside (0, duration)".into(),
+            ));
+        }
+        Ok(Scenario {
+            file: file.to_string(),
+            model: raw.model.as_deref().map(resolve),
+            duration,
+            step,
+            output_interval,
+            initial_rpm: raw.initial_rpm,
+            solver,
+            modes,
+            max_frequency,
+            modal_damping,
+            excitation: Excitation {
+                node: ex.node,
+                mean,
+                orders: ex.orders,
+            },
+            summary: Summary {
+                kind,
+                nodes: raw_summary.nodes,
+                from: raw_summary.from,
+                times: raw_summary.times,
+            },
+        })
+    }
+
+    /// Checks the node names against a model, and returns the model with its input set to the
+    /// excitation node.
+    pub fn apply_to(&self, model: &Model) -> Result<Model, ScenarioError> {
+        let invalid = |field: &str, reason: String| ScenarioError::Invalid {
+            file: self.file.clone(),
+            field: field.to_string(),
+            reason,
+        };
+        let mut model = model.clone();
+        if let Some(name) = &self.excitation.node {
+            let i = model.node_index(name).ok_or_else(|| {
+                invalid(
+                    "excitation.node",
+                    format!("model '{}' has no node '{name}'", model.name),
+                )
+            })?;
+            if model.nodes[i].kind != NodeKind::Rotation {
+                return Err(invalid(
+                    "excitation.node",
+                    format!(
+                        "node '{name}' is a translation node; the engine torque needs a rotation node"
+                    ),
+                ));
+            }
+            model.input = i;
+        }
+        for name in &self.summary.nodes {
+            if model.node_index(name).is_none() {
+                return Err(invalid(
+                    "summary.nodes",
+                    format!("model '{}' has no node '{name}'", model.name),
+                ));
+            }
+        }
+        Ok(model)
+    }
+
+    /// Solver options of the scenario (the command line may override them).
+    pub fn solver_options(&self) -> SolverOptions {
+        let defaults = SolverOptions::default();
+        SolverOptions {
+            solver: self.solver.unwrap_or(defaults.solver),
+            step: self.step,
+            modes: match (self.modes, self.max_frequency) {
+                (None, Some(_)) => None,
+                (m, _) => m.or(defaults.modes),
+            },
+            max_frequency_hz: self.max_frequency,
+            modal_damping: match &self.modal_damping {
+                ModalDamping::Uniform(z) => *z,
+                ModalDamping::PerMode(list) => *list.last().expect("non-empty list"),
+            },
+        }
+    }
+}
+
+/// Reads `time, torque` rows from CSV text (a header line and `#` comments allowed).
+fn read_csv_table(text: &str) -> Result<Vec<(f64, f64)>, String> {
+    let mut rows = Vec::new();
+    for (i, line) in text.lines().enumerate() {
+        let line = line.trim();
+        if line.is_empty() || line.starts_with('#') {
+            continue;
+        }
+        let cells: Vec<&str> = line.split(',').map(str::trim).collect();
+        let parsed = (cells.len() == 2)
+            .then(|| Some((cells[0].parse::<f64>().ok()?, cells[1].parse::<f64>().ok()?)))
+            .flatten();
+        match parsed {
+            Some(r) => rows.push(r),
+            None if rows.is_empty() && i == 0 => continue, // header
+            None => return Err(format!("line {}: expected 'time, torque'", i + 1)),
+        }
+    }
+    Ok(rows)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn table_interpolates_and_holds_its_ends() {
+        let e = Excitation {
+            node: None,
+            mean: MeanTorque::Table(vec![(0.0, 10.0), (1.0, 30.0), (2.0, 30.0)]),
+            orders: vec![EngineOrder {
+                order: 2.0,
+                amplitude: 5.0,
+                phase: 0.0,
+            }],
+        };
+        assert_eq!(e.mean_at(-1.0), 10.0);
+        assert!((e.mean_at(0.25) - 15.0).abs() < 1e-12);
+        assert_eq!(e.mean_at(5.0), 30.0);
+        let angle = std::f64::consts::PI / 4.0;
+        assert!((e.torque(0.5, angle) - 25.0).abs() < 1e-12);
+        assert_eq!(
+            read_csv_table("time,torque\n0, 1\n0.5,2\n").unwrap(),
+            vec![(0.0, 1.0), (0.5, 2.0)]
+        );
+    }
+}

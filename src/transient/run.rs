@@ -1,0 +1,402 @@
+//! Running a scenario: the engine-torque law evaluated at the start of every internal step (the
+//! same calls an FMU importer makes), the recorded channels of the CSV contract and the
+//! summary measurements (surging frequency, back-out speeds, rattle impacts).
+
+use super::scenario::{ModalDamping, Scenario, SummaryKind};
+use super::{Simulator, SolverOptions, TransientError};
+use crate::assembly::LawSpec;
+use crate::laws::{self, ClutchSide, MeshState, State};
+use crate::modal::{self, RIGID_BODY_HZ};
+use crate::model::{Model, NodeKind};
+use serde_json::{Map, Value, json};
+
+/// Recorded channels, one row per output interval (t = 0 included).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Recording {
+    /// Column names: `time`, `<node>.speed`/`<node>.velocity`, `<element>.torque`, then the
+    /// extras `<node>.rpm`, `<clutch>.stage`, `<mesh>.contact`, `engine.torque`.
+    pub columns: Vec<String>,
+    /// Rows of values.
+    pub rows: Vec<Vec<f64>>,
+}
+
+impl Recording {
+    /// The values of one column.
+    pub fn column(&self, name: &str) -> Option<Vec<f64>> {
+        let i = self.columns.iter().position(|c| c == name)?;
+        Some(self.rows.iter().map(|r| r[i]).collect())
+    }
+
+    /// Writes the CSV text.
+    pub fn write_csv(&self, out: &mut dyn std::io::Write) -> std::io::Result<()> {
+        writeln!(out, "{}", self.columns.join(","))?;
+        let mut line = String::new();
+        for row in &self.rows {
+            line.clear();
+            for (i, v) in row.iter().enumerate() {
+                if i > 0 {
+                    line.push(',');
+                }
+                line.push_str(&format!("{v}"));
+            }
+            writeln!(out, "{line}")?;
+        }
+        Ok(())
+    }
+}
+
+/// The result of a scenario run.
+#[derive(Debug, Clone)]
+pub struct RunOutput {
+    /// The channels.
+    pub recording: Recording,
+    /// The summary (the JSON object `driveline transient --json` prints).
+    pub summary: Value,
+}
+
+/// Runs `scenario` on `model` (with the scenario's excitation node already applied, see
+/// [`Scenario::apply_to`]); `progress` receives the fraction done every 5 %.
+pub fn run(
+    model: &Model,
+    scenario: &Scenario,
+    options: SolverOptions,
+    progress: &mut dyn FnMut(f64),
+) -> Result<RunOutput, TransientError> {
+    let mut sim = Simulator::new(model, options.clone())?;
+    if let ModalDamping::PerMode(list) = &scenario.modal_damping {
+        sim.set_mode_damping(list)?;
+    }
+    let ex = &scenario.excitation;
+    sim.initialize(scenario.initial_rpm, ex.mean_at(0.0))?;
+    let asm = sim.assembly().clone();
+    let input = asm.input;
+
+    // Channels.
+    let mut columns = vec!["time".to_string()];
+    for d in &asm.dofs {
+        columns.push(match d.kind {
+            NodeKind::Rotation => format!("{}.speed", d.name),
+            NodeKind::Translation => format!("{}.velocity", d.name),
+        });
+    }
+    let with_law: Vec<usize> = (0..asm.element_names.len())
+        .filter(|&e| asm.couplings.iter().any(|c| c.element == e))
+        .collect();
+    for &e in &with_law {
+        columns.push(format!("{}.torque", asm.element_names[e]));
+    }
+    let rpm_nodes: Vec<usize> = model
+        .outputs
+        .iter()
+        .copied()
+        .filter(|&i| model.nodes[i].kind == NodeKind::Rotation)
+        .collect();
+    for &i in &rpm_nodes {
+        columns.push(format!("{}.rpm", model.nodes[i].name));
+    }
+    let clutches: Vec<usize> = (0..asm.couplings.len())
+        .filter(|&c| matches!(asm.couplings[c].law, LawSpec::Clutch(_)))
+        .collect();
+    let meshes: Vec<usize> = (0..asm.couplings.len())
+        .filter(|&c| matches!(asm.couplings[c].law, LawSpec::Backlash { .. }))
+        .collect();
+    for &c in &clutches {
+        columns.push(format!(
+            "{}.stage",
+            asm.element_names[asm.couplings[c].element]
+        ));
+    }
+    for &c in &meshes {
+        columns.push(format!(
+            "{}.contact",
+            asm.element_names[asm.couplings[c].element]
+        ));
+    }
+    columns.push("engine.torque".to_string());
+
+    let record = |sim: &Simulator, torque: f64| -> Vec<f64> {
+        let mut row = Vec::with_capacity(columns.len());
+        row.push(sim.time());
+        row.extend((0..asm.dofs.len()).map(|d| sim.speed(d)));
+        row.extend(with_law.iter().map(|&e| sim.element_output(e)));
+        row.extend(
+            rpm_nodes
+                .iter()
+                .map(|&i| sim.speed(i) * 30.0 / std::f64::consts::PI),
+        );
+        let cfg = sim.configuration();
+        for &c in &clutches {
+            row.push(match cfg.states[c] {
+                State::Clutch(s) => match s.side {
+                    ClutchSide::Drive => (s.stage + 1) as f64,
+                    ClutchSide::Coast => -((s.stage + 1) as f64),
+                },
+                _ => f64::NAN,
+            });
+        }
+        for &c in &meshes {
+            row.push(match cfg.states[c] {
+                State::Mesh(MeshState::Drive) => 1.0,
+                State::Mesh(MeshState::Open) => 0.0,
+                State::Mesh(MeshState::Coast) => -1.0,
+                _ => f64::NAN,
+            });
+        }
+        row.push(torque);
+        row
+    };
+
+    let dt = scenario.step;
+    let total = (scenario.duration / dt).round() as u64;
+    let every = (scenario.output_interval / dt).round() as u64;
+    let from = scenario.summary.from.unwrap_or(ex.settled_after());
+    let mut rows = vec![record(&sim, ex.torque(0.0, sim.angle(input)))];
+    let mut peaks = vec![0.0f64; with_law.len()];
+    // Rattle bookkeeping per backlash mesh: impacts, largest force, force of the episode.
+    let mut impacts = vec![0u64; meshes.len()];
+    let mut largest = vec![0.0f64; meshes.len()];
+    let mut episode = vec![0.0f64; meshes.len()];
+    let mut previous: Vec<State> = meshes
+        .iter()
+        .map(|&c| sim.configuration().states[c])
+        .collect();
+    let track_rattle = scenario.summary.kind == SummaryKind::Rattle;
+    let mut last_report = 0u64;
+    for k in 1..=total {
+        let torque = ex.torque(sim.time(), sim.angle(input));
+        sim.step(torque)?;
+        for (p, &e) in peaks.iter_mut().zip(&with_law) {
+            let v = sim.element_output(e).abs();
+            if v > *p {
+                *p = v;
+            }
+        }
+        if track_rattle {
+            let counting = sim.time() >= from;
+            for (m, &c) in meshes.iter().enumerate() {
+                let now = sim.configuration().states[c];
+                let open = State::Mesh(MeshState::Open);
+                if now != open {
+                    let (d, dd) = sim.measure(c);
+                    let f = laws::force(&asm.couplings[c].law, d, dd).abs();
+                    if previous[m] == open && counting {
+                        impacts[m] += 1;
+                        episode[m] = 0.0;
+                    }
+                    episode[m] = episode[m].max(f);
+                    if counting && impacts[m] > 0 {
+                        largest[m] = largest[m].max(episode[m]);
+                    }
+                }
+                previous[m] = now;
+            }
+        }
+        if k % every == 0 {
+            rows.push(record(&sim, torque));
+        }
+        if total >= 20 && k * 20 / total > last_report {
+            last_report = k * 20 / total;
+            progress(k as f64 / total as f64);
+        }
+    }
+    let recording = Recording { columns, rows };
+
+    let mut summary = Map::new();
+    summary.insert("model".into(), json!(model.name));
+    summary.insert("scenario".into(), json!(scenario.file));
+    summary.insert(
+        "solver".into(),
+        json!(match options.solver {
+            super::SolverKind::PseudoModal => "pseudo-modal",
+            super::SolverKind::Full => "full",
+        }),
+    );
+    summary.insert("duration".into(), json!(sim.time()));
+    summary.insert("step".into(), json!(dt));
+    summary.insert("steps".into(), json!(sim.steps()));
+    summary.insert("basis_dimension".into(), json!(sim.basis_dim()));
+    summary.insert("configuration_switches".into(), json!(sim.switches()));
+    summary.insert("basis_count".into(), json!(sim.basis_count()));
+    summary.insert(
+        "final_configuration".into(),
+        json!(sim.configuration().describe(&asm)),
+    );
+    summary.insert("warnings".into(), json!(sim.warnings()));
+    let peak_map: Map<String, Value> = with_law
+        .iter()
+        .zip(&peaks)
+        .map(|(&e, &p)| (asm.element_names[e].clone(), json!(p)))
+        .collect();
+    summary.insert("peak_torques".into(), Value::Object(peak_map));
+
+    let node_names: Vec<String> = if scenario.summary.nodes.is_empty() {
+        vec![asm.dofs[input].name.clone()]
+    } else {
+        scenario.summary.nodes.clone()
+    };
+    let speed_of = |name: &str| -> Vec<f64> {
+        recording
+            .column(&format!("{name}.speed"))
+            .or_else(|| recording.column(&format!("{name}.velocity")))
+            .unwrap_or_default()
+    };
+    let times = recording.column("time").unwrap_or_default();
+    match scenario.summary.kind {
+        SummaryKind::None => {}
+        SummaryKind::Surging => {
+            let name = &node_names[0];
+            let speed = speed_of(name);
+            let start = times.partition_point(|&t| t < from);
+            let measured = oscillation(&times[start..], &speed[start..]);
+            let modes = modal::solve(&asm, sim.configuration(), None)?;
+            let first = modes
+                .frequencies_hz()
+                .into_iter()
+                .find(|&f| f >= RIGID_BODY_HZ);
+            summary.insert(
+                "surging".into(),
+                json!({
+                    "node": name,
+                    "window_start": from,
+                    "frequency_hz": measured.map(|m| m.frequency_hz),
+                    "cycles": measured.map(|m| m.cycles),
+                    "amplitude_rpm": measured.map(|m| m.amplitude * 30.0 / std::f64::consts::PI),
+                    "loaded_configuration": sim.configuration().describe(&asm),
+                    "first_natural_frequency_hz": first,
+                    "relative_difference": match (measured, first) {
+                        (Some(m), Some(f)) => json!((m.frequency_hz - f) / f),
+                        _ => Value::Null,
+                    },
+                }),
+            );
+        }
+        SummaryKind::Backout => {
+            let mut bounds = vec![0.0];
+            bounds.extend(&scenario.summary.times);
+            bounds.push(sim.time());
+            let mut nodes = Map::new();
+            for name in &node_names {
+                let rpm: Vec<f64> = speed_of(name)
+                    .iter()
+                    .map(|w| w * 30.0 / std::f64::consts::PI)
+                    .collect();
+                let at = |t: f64| {
+                    let i = times.partition_point(|&x| x < t - 1e-12).min(rpm.len() - 1);
+                    rpm[i]
+                };
+                let phases: Vec<Value> = bounds
+                    .windows(2)
+                    .map(|w| {
+                        let (a, b) = (
+                            times.partition_point(|&x| x < w[0] - 1e-12),
+                            times.partition_point(|&x| x <= w[1] + 1e-12),
+                        );
+                        let slice = &rpm[a..b];
+                        json!({
+                            "from": w[0], "to": w[1],
+                            "rpm_start": at(w[0]), "rpm_end": at(w[1]),
+                            "rpm_min": slice.iter().copied().fold(f64::INFINITY, f64::min),
+                            "rpm_max": slice.iter().copied().fold(f64::NEG_INFINITY, f64::max),
+                        })
+                    })
+                    .collect();
+                nodes.insert(name.clone(), json!(phases));
+            }
+            summary.insert("backout".into(), json!({ "phases": nodes }));
+        }
+        SummaryKind::Rattle => {
+            let window = (sim.time() - from).max(f64::MIN_POSITIVE);
+            let gears: Map<String, Value> = meshes
+                .iter()
+                .enumerate()
+                .map(|(m, &c)| {
+                    let name = asm.element_names[asm.couplings[c].element].clone();
+                    (
+                        name,
+                        json!({
+                            "impacts": impacts[m],
+                            "impacts_per_second": impacts[m] as f64 / window,
+                            "largest_impact_force_n": largest[m],
+                        }),
+                    )
+                })
+                .collect();
+            summary.insert(
+                "rattle".into(),
+                json!({ "window_start": from, "window": window, "meshes": gears }),
+            );
+        }
+    }
+    Ok(RunOutput {
+        recording,
+        summary: Value::Object(summary),
+    })
+}
+
+/// A measured oscillation.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Oscillation {
+    /// Frequency from the mean spacing of the zero crossings, Hz.
+    pub frequency_hz: f64,
+    /// Number of full cycles between the first and the last crossing.
+    pub cycles: f64,
+    /// Largest deviation from the trend.
+    pub amplitude: f64,
+}
+
+/// Frequency of the oscillation of `y(t)` about its trend: a least-squares quadratic is
+/// removed, and the frequency follows from the zero crossings (linearly interpolated) of what
+/// remains, counted while the deviation is above a tenth of its largest value (a decayed tail
+/// would only show the detrending error). None with fewer than three crossings.
+pub fn oscillation(t: &[f64], y: &[f64]) -> Option<Oscillation> {
+    if t.len() < 8 {
+        return None;
+    }
+    let t0 = t[0];
+    let span = t[t.len() - 1] - t0;
+    // Normal equations of the quadratic fit in the scaled time s = (t - t0)/span.
+    let mut a = [0.0f64; 9];
+    let mut b = [0.0f64; 3];
+    for (&ti, &yi) in t.iter().zip(y) {
+        let s = (ti - t0) / span;
+        let p = [1.0, s, s * s];
+        for i in 0..3 {
+            b[i] += p[i] * yi;
+            for j in 0..3 {
+                a[i + 3 * j] += p[i] * p[j];
+            }
+        }
+    }
+    if !super::dense::solve_in_place(&mut a, 3, &mut b) {
+        return None;
+    }
+    let r: Vec<f64> = t
+        .iter()
+        .zip(y)
+        .map(|(&ti, &yi)| {
+            let s = (ti - t0) / span;
+            yi - (b[0] + b[1] * s + b[2] * s * s)
+        })
+        .collect();
+    let amplitude = r.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+    // Crossings only while the oscillation stands out of the detrending error: up to the last
+    // sample above a tenth of the largest deviation.
+    let end = r.iter().rposition(|x| x.abs() > 0.1 * amplitude)? + 1;
+    let mut crossings = Vec::new();
+    for i in 1..end.min(r.len()) {
+        if (r[i - 1] < 0.0) != (r[i] < 0.0) {
+            let f = r[i - 1] / (r[i - 1] - r[i]);
+            crossings.push(t[i - 1] + f * (t[i] - t[i - 1]));
+        }
+    }
+    if crossings.len() < 3 {
+        return None;
+    }
+    let half_periods = (crossings.len() - 1) as f64;
+    let elapsed = crossings[crossings.len() - 1] - crossings[0];
+    Some(Oscillation {
+        frequency_hz: half_periods / (2.0 * elapsed),
+        cycles: half_periods / 2.0,
+        amplitude,
+    })
+}
