@@ -203,6 +203,7 @@ struct Workspace {
     delta: Vec<f64>,
     jac: Vec<f64>,
     scratch: Vec<f64>,
+    energy0: EnergyBalance,
 }
 
 impl Simulator {
@@ -287,6 +288,7 @@ impl Simulator {
             delta: v(p),
             jac: v(p * p),
             scratch: v(n * n),
+            energy0: EnergyBalance::default(),
         };
         Ok(Simulator {
             assembly,
@@ -803,6 +805,7 @@ impl Simulator {
         self.ws.v0[..d].copy_from_slice(&self.v[..d]);
         self.ws.a0[..d].copy_from_slice(&self.a[..d]);
         self.ws.g0.copy_from_slice(&self.g);
+        self.ws.energy0 = self.energy;
     }
 
     fn restore_saved(&mut self) {
@@ -811,6 +814,7 @@ impl Simulator {
         self.v[..d].copy_from_slice(&self.ws.v0[..d]);
         self.a[..d].copy_from_slice(&self.ws.a0[..d]);
         self.g.copy_from_slice(&self.ws.g0);
+        self.energy = self.ws.energy0;
     }
 
     /// One Newmark step of length `h` in the current configuration.

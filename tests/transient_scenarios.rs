@@ -1,0 +1,211 @@
+//! Scenario-level checks: energy balance, truncated pseudo-modal vs full, surging frequency,
+//! bit-exact replay, and the error messages of bad scenario files.
+
+use driveline::model::Model;
+use driveline::transient::{self, Scenario, Simulator, SimulatorState, SolverKind};
+use std::path::PathBuf;
+
+fn example(name: &str) -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+        .join("examples")
+        .join(name)
+}
+
+fn surging() -> (Model, Scenario) {
+    let scenario = Scenario::from_path(&example("surging_tip_in.toml")).unwrap();
+    let model = Model::from_path(scenario.model.as_ref().unwrap()).unwrap();
+    (scenario.apply_to(&model).unwrap(), scenario)
+}
+
+#[test]
+fn energy_balance_of_the_tip_in() {
+    let (model, scenario) = surging();
+    for (kind, modes) in [
+        (SolverKind::Full, None),
+        (SolverKind::PseudoModal, Some(1000)),
+    ] {
+        let mut options = scenario.solver_options();
+        options.solver = kind;
+        options.modes = modes;
+        let mut sim = Simulator::new(&model, options).unwrap();
+        sim.track_energy(true);
+        let ex = &scenario.excitation;
+        sim.initialize(scenario.initial_rpm, ex.mean_at(0.0))
+            .unwrap();
+        let initial = sim.energy();
+        for _ in 0..10_000 {
+            let t = ex.torque(sim.time(), sim.angle(sim.assembly().input));
+            sim.step(t).unwrap();
+        }
+        let e = sim.energy();
+        let residual = e.residual(&initial);
+        eprintln!(
+            "{kind:?}: work {:.3} J, kinetic +{:.3}, strain +{:.4}, viscous {:.4}, modal {:.4}, \
+             hysteresis {:.4}, drag {:.4}, road {:.4}; residual {residual:.3e} J ({:.2e} of the work), {} switches",
+            e.engine_work,
+            e.kinetic - initial.kinetic,
+            e.strain - initial.strain,
+            e.viscous,
+            e.modal,
+            e.hysteresis,
+            e.drag,
+            e.road_load,
+            residual / e.engine_work,
+            sim.switches()
+        );
+        // Average-acceleration Newmark balances energy exactly within a configuration (work of
+        // the mean force over dx = h (v0 + v1)/2); what remains is round-off on ~1e5 J of
+        // kinetic energy (1e-16 x 1e5 x 1e4 steps), the Newton tolerance and the strain energy
+        // jump 1/2 dk (delta - b)^2 of each crossing located to ~1e-12 of the measure.
+        assert!(
+            residual.abs() < 1e-6 * e.engine_work,
+            "{kind:?}: residual {residual}"
+        );
+        assert!(e.hysteresis > 0.0 && e.modal > 0.0 && e.road_load > 0.0 && e.drag > 0.0);
+    }
+}
+
+#[test]
+fn truncated_pseudo_modal_follows_the_full_solver_and_surging_matches_the_first_mode() {
+    let (model, scenario) = surging();
+    let mut options = scenario.solver_options();
+    let modal = transient::run(&model, &scenario, options.clone(), &mut |_| {}).unwrap();
+    options.solver = SolverKind::Full;
+    let full = transient::run(&model, &scenario, options, &mut |_| {}).unwrap();
+    let a = modal.recording.column("flywheel.speed").unwrap();
+    let b = full.recording.column("flywheel.speed").unwrap();
+    let t = full.recording.column("time").unwrap();
+    let rms = (a.iter().zip(&b).map(|(x, y)| (x - y).powi(2)).sum::<f64>() / a.len() as f64).sqrt();
+    let start = t.partition_point(|&x| x < 0.3);
+    let osc = transient::oscillation(&t[start..], &b[start..]).unwrap();
+    eprintln!(
+        "flywheel speed RMS difference {rms:.3e} rad/s, oscillation amplitude {:.3} rad/s, ratio {:.2e}",
+        osc.amplitude,
+        rms / osc.amplitude
+    );
+    assert!(rms < 0.01 * osc.amplitude);
+    let s = &modal.summary["surging"];
+    let measured = s["frequency_hz"].as_f64().unwrap();
+    let natural = s["first_natural_frequency_hz"].as_f64().unwrap();
+    eprintln!("surging {measured:.3} Hz, first natural frequency {natural:.3} Hz");
+    assert!(((measured - natural) / natural).abs() < 0.05);
+    // The loaded configuration is the clutch's main drive stage (paper: 4.34 Hz computed).
+    assert!(
+        s["loaded_configuration"]
+            .as_str()
+            .unwrap()
+            .contains("clutch=drive2")
+    );
+}
+
+#[test]
+fn snapshot_restore_replays_bit_exactly_and_corrupt_buffers_are_rejected() {
+    let (model, scenario) = surging();
+    let mut sim = Simulator::new(&model, scenario.solver_options()).unwrap();
+    let ex = &scenario.excitation;
+    sim.initialize(scenario.initial_rpm, ex.mean_at(0.0))
+        .unwrap();
+    let drive = |sim: &mut Simulator, n: usize| -> Vec<f64> {
+        (0..n)
+            .map(|_| {
+                let t = ex.torque(sim.time(), sim.angle(0));
+                sim.step(t).unwrap();
+                sim.speed(0)
+            })
+            .collect()
+    };
+    drive(&mut sim, 2500);
+    let bytes = sim.snapshot().to_bytes();
+    let first = drive(&mut sim, 2000);
+    let state = SimulatorState::from_bytes(&bytes).unwrap();
+    // A fresh simulator (empty cache) replays the same numbers.
+    let mut other = Simulator::new(&model, scenario.solver_options()).unwrap();
+    other.restore(&state).unwrap();
+    let second = drive(&mut other, 2000);
+    assert!(
+        first
+            .iter()
+            .zip(&second)
+            .all(|(a, b)| a.to_bits() == b.to_bits())
+    );
+    let mut bad = bytes.clone();
+    bad[40] ^= 1;
+    let msg = SimulatorState::from_bytes(&bad).unwrap_err().to_string();
+    assert!(msg.contains("checksum"), "{msg}");
+    assert!(SimulatorState::from_bytes(&bytes[..bytes.len() - 1]).is_err());
+    let mut version = bytes.clone();
+    version[4] = 9;
+    assert!(
+        SimulatorState::from_bytes(&version)
+            .unwrap_err()
+            .to_string()
+            .contains("version")
+    );
+}
+
+#[test]
+fn bad_scenarios_name_the_file_and_the_field() {
+    let base = "format = \"driveline-scenario/1\"\nduration = 1.0\nstep = 1.0e-4\noutput_interval = 1.0e-3\n";
+    let err = |text: &str| {
+        Scenario::from_toml_str(text, "bad.toml", None)
+            .unwrap_err()
+            .to_string()
+    };
+    let m = err(&base.replace("driveline-scenario/1", "driveline-scenario/2"));
+    assert!(
+        m.starts_with("bad.toml: field 'format'") && m.contains("driveline-scenario/2"),
+        "{m}"
+    );
+    let m = err(&base.replace("step = 1.0e-4", "step = 0.0"));
+    assert!(
+        m.starts_with("bad.toml: field 'step'") && m.contains("positive"),
+        "{m}"
+    );
+    let m = err(&base.replace("step = 1.0e-4", "step = -1.0e-4"));
+    assert!(m.starts_with("bad.toml: field 'step'"), "{m}");
+    let m = err(&base.replace("output_interval = 1.0e-3", "output_interval = 1.5e-4"));
+    assert!(
+        m.starts_with("bad.toml: field 'output_interval'") && m.contains("multiple"),
+        "{m}"
+    );
+    let m = err(&format!("{base}stepp = 3\n"));
+    assert!(
+        m.starts_with("bad.toml: ") && m.contains("unknown field `stepp`"),
+        "{m}"
+    );
+    let m = err(&format!("{base}[excitation]\nnod = \"x\"\n"));
+    assert!(m.contains("unknown field `nod`"), "{m}");
+    // The excitation node is checked against the model.
+    let s = Scenario::from_toml_str(
+        &format!("{base}[excitation]\nnode = \"crankshaft\"\n"),
+        "bad.toml",
+        None,
+    )
+    .unwrap();
+    let m = s.apply_to(&Model::default_model()).unwrap_err().to_string();
+    assert!(
+        m.starts_with("bad.toml: field 'excitation.node'") && m.contains("crankshaft"),
+        "{m}"
+    );
+    let s = Scenario::from_toml_str(
+        &format!("{base}[excitation]\nnode = \"vehicle\"\n"),
+        "bad.toml",
+        None,
+    )
+    .unwrap();
+    let m = s.apply_to(&Model::default_model()).unwrap_err().to_string();
+    assert!(m.contains("translation node"), "{m}");
+    let m = err(&format!(
+        "{base}[excitation]\nmean_torque = [[0.0, 1.0], [0.0, 2.0]]\n"
+    ));
+    assert!(
+        m.starts_with("bad.toml: field 'excitation.mean_torque'") && m.contains("increase"),
+        "{m}"
+    );
+    let m = err(&format!("{base}solver = \"euler\"\n"));
+    assert!(m.starts_with("bad.toml: field 'solver'"), "{m}");
+    let m = Scenario::from_path(&PathBuf::from("/nonexistent/s.toml"))
+        .unwrap_err()
+        .to_string();
+    assert!(m.starts_with("/nonexistent/s.toml: cannot read"), "{m}");
+}
