@@ -1,1 +1,49 @@
-fn main() {}
+//! 10 s of simulated time of the surging tip-in (scenario (a)) at a 1e-4 s step: pseudo-modal
+//! with 20 modes and the full-coordinate solver, measured in one run.
+
+use criterion::{Criterion, criterion_group, criterion_main};
+use driveline::model::Model;
+use driveline::transient::{Scenario, Simulator, SolverKind, SolverOptions};
+use std::hint::black_box;
+use std::path::PathBuf;
+
+fn simulate(model: &Model, scenario: &Scenario, options: &SolverOptions) -> f64 {
+    let mut sim = Simulator::new(model, options.clone()).unwrap();
+    let ex = &scenario.excitation;
+    sim.initialize(scenario.initial_rpm, ex.mean_at(0.0))
+        .unwrap();
+    let input = sim.assembly().input;
+    for _ in 0..100_000 {
+        let t = ex.torque(sim.time(), sim.angle(input));
+        sim.step(t).unwrap();
+    }
+    sim.speed(input)
+}
+
+fn bench(c: &mut Criterion) {
+    let dir = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("examples");
+    let scenario = Scenario::from_path(&dir.join("surging_tip_in.toml")).unwrap();
+    let model = scenario
+        .apply_to(&Model::from_path(&dir.join("compact_fwd_car.toml")).unwrap())
+        .unwrap();
+    let mut group = c.benchmark_group("transient_10s_surging_tip_in");
+    group.sample_size(10);
+    for (name, solver, modes) in [
+        ("pseudo_modal_20_modes", SolverKind::PseudoModal, Some(20)),
+        ("full", SolverKind::Full, None),
+    ] {
+        let options = SolverOptions {
+            solver,
+            step: 1e-4,
+            modes,
+            ..SolverOptions::default()
+        };
+        group.bench_function(name, |b| {
+            b.iter(|| black_box(simulate(&model, &scenario, &options)))
+        });
+    }
+    group.finish();
+}
+
+criterion_group!(benches, bench);
+criterion_main!(benches);

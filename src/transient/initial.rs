@@ -4,7 +4,7 @@
 use super::TransientError;
 use super::basis::{SmoothSource, smooth_law};
 use crate::assembly::Assembly;
-use crate::laws::{self, Configuration, LinearSystem, State};
+use crate::laws::{self, Configuration, LinearSystem, MeshState, State};
 use crate::modal;
 
 /// Iterations of the configuration fixed point before giving up.
@@ -77,12 +77,29 @@ pub(super) fn quasi_static(
                 *x += amp * modes.shapes[(i, k)];
             }
         }
+        // A mesh in contact stays in contact on the side its force pushes (a static load
+        // smaller than k b would otherwise land in the gap and alternate with the open
+        // configuration, which cannot carry it).
         let states: Vec<State> = asm
             .couplings
             .iter()
-            .map(|c| {
+            .zip(&cfg.states)
+            .map(|(c, &now)| {
                 let d: f64 = c.reduced.iter().map(|&(r, a)| a * angles[r]).sum();
-                laws::state_at(&c.law, d)
+                match (now, &c.law) {
+                    (State::Mesh(m), crate::assembly::LawSpec::Backlash { .. })
+                        if m != MeshState::Open =>
+                    {
+                        let p = laws::piece(&c.law, now);
+                        let f = p.stiffness * d + p.offset;
+                        State::Mesh(match (m, f) {
+                            (MeshState::Drive, f) if f < 0.0 => MeshState::Coast,
+                            (MeshState::Coast, f) if f > 0.0 => MeshState::Drive,
+                            (m, _) => m,
+                        })
+                    }
+                    _ => laws::state_at(&c.law, d),
+                }
             })
             .collect();
         let next = Configuration { states };
