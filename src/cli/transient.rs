@@ -117,7 +117,7 @@ fn plot(rec: &Recording, channels: &[String], path: &PathBuf) -> anyhow::Result<
             hi = hi.max(x);
         }
     }
-    if !(lo < hi) {
+    if lo.is_nan() || hi.is_nan() || lo >= hi {
         lo -= 1.0;
         hi += 1.0;
     }

@@ -41,7 +41,7 @@ pub(crate) fn spd_inverse(a: &mut [f64], d: usize, inv: &mut [f64]) -> Result<()
         for k in 0..j {
             s -= a[j + k * d] * a[j + k * d];
         }
-        if !(s > 0.0) {
+        if s.is_nan() || s <= 0.0 {
             return Err(j);
         }
         let l = s.sqrt();

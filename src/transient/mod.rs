@@ -11,6 +11,8 @@
 //! there, the state is carried to the basis of the new configuration (M-orthogonal projection,
 //! bases cached by configuration) and the step is finished.
 #![forbid(unsafe_code)]
+// Index loops mirror the matrix equations of the Newmark step over several arrays at once.
+#![allow(clippy::needless_range_loop)]
 
 mod basis;
 mod dense;
@@ -228,7 +230,7 @@ impl Simulator {
             });
         }
         if let Some(f) = options.max_frequency_hz
-            && !(f > 0.0)
+            && (f.is_nan() || f <= 0.0)
         {
             return Err(TransientError::Option {
                 field: "max_frequency",
