@@ -2,7 +2,7 @@
 //!
 //! Layers, each depending only on the ones above it (see the README's Architecture section):
 //! [`model`] (model file) -> [`assembly`] (DOFs, constraints, matrices) -> [`laws`] (constitutive
-//! laws) -> [`modal`] (eigenproblem per configuration);
+//! laws) -> [`modal`] (eigenproblem per configuration) -> [`transient`] (time integration);
 //! [`signal`] (IAS demodulation, order tracking, synthetic probe) stands on slices of samples.
 
 pub mod assembly;
@@ -10,3 +10,4 @@ pub mod laws;
 pub mod modal;
 pub mod model;
 pub mod signal;
+pub mod transient;

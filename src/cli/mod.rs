@@ -5,6 +5,7 @@ mod modal;
 pub mod orders;
 pub mod probe;
 mod table;
+mod transient;
 
 use anyhow::Context;
 use driveline::model::Model;
@@ -28,6 +29,8 @@ enum Command {
     Orders(orders::Args),
     /// Synthetic toothed-wheel probe signal from a simulated history.
     Probe(probe::Args),
+    /// Time response to a scenario: non-linear pseudo-modal or full-coordinate Newmark.
+    Transient(transient::Args),
 }
 
 /// Runs the chosen subcommand.
@@ -37,6 +40,7 @@ pub fn run(cli: Cli) -> anyhow::Result<()> {
         Command::Ias(args) => ias::run(args),
         Command::Orders(args) => orders::run(args),
         Command::Probe(args) => probe::run(args),
+        Command::Transient(args) => transient::run(args),
     }
 }
 
