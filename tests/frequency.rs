@@ -443,3 +443,76 @@ fn amplitude_tables_interpolate_linearly_and_hold_their_end_values() {
     assert_eq!(t.at(2750.0), 7.5);
     assert_eq!(t.at(4000.0), 0.0);
 }
+
+#[test]
+fn harmonic_cli_prints_the_design_contract() {
+    let model = Path::new(env!("CARGO_MANIFEST_DIR")).join("examples/compact_fwd_car.toml");
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_driveline"))
+        .args([
+            "harmonic",
+            model.to_str().unwrap(),
+            "--at",
+            "flywheel",
+            "--amplitude",
+            "10",
+        ])
+        .args([
+            "--frequencies",
+            "5:15:5",
+            "--modal-damping",
+            "0.05",
+            "--json",
+        ])
+        .args(["--configuration", "clutch=drive2"])
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(v["frequencies_hz"], serde_json::json!([5.0, 10.0, 15.0]));
+    // Same numbers as the library, for every node.
+    let model = example("compact_fwd_car.toml");
+    let asm = Assembly::new(&model).unwrap();
+    let cfg = Configuration::parse(&asm, "clutch=drive2").unwrap();
+    let r = harmonic(
+        &asm,
+        &cfg,
+        &options(Method::Modal, 0.05),
+        0,
+        10.0,
+        &[5.0, 10.0, 15.0],
+    )
+    .unwrap();
+    let response = v["response"].as_object().unwrap();
+    assert_eq!(response.len(), asm.dofs.len());
+    for (i, name) in r.nodes.iter().enumerate() {
+        let a = response[name]["speed_amplitude"].as_array().unwrap();
+        let p = response[name]["phase_rad"].as_array().unwrap();
+        for k in 0..3 {
+            // serde_json parses decimals to within one ulp (no float_roundtrip feature).
+            let (x, y) = (a[k].as_f64().unwrap(), r.speed_amplitude[i][k]);
+            assert!(
+                (x - y).abs() <= 4.0 * f64::EPSILON * y.abs(),
+                "{name}: {x} vs {y}"
+            );
+            let (x, y) = (p[k].as_f64().unwrap(), r.phase_rad[i][k]);
+            assert!(
+                (x - y).abs() <= 4.0 * f64::EPSILON * y.abs().max(1.0),
+                "{name}: {x} vs {y}"
+            );
+        }
+    }
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_driveline"))
+        .args(["harmonic", "--amplitude", "1", "--frequencies", "-1,2"])
+        .output()
+        .unwrap();
+    assert!(!out.status.success());
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        err.contains("field '--frequencies': frequency -1 Hz is not positive"),
+        "{err}"
+    );
+}

@@ -1,6 +1,10 @@
 //! Command-line interface: one module per subcommand.
 
+mod campbell;
+mod harmonic;
 mod modal;
+mod plot;
+mod runup;
 
 use anyhow::Context;
 use driveline::model::Model;
@@ -18,12 +22,21 @@ pub struct Cli {
 enum Command {
     /// Natural frequencies, mode shapes and energy distribution of one configuration.
     Modal(modal::Args),
+    /// Steady-state speed response of every node to one harmonic torque.
+    Harmonic(harmonic::Args),
+    /// Engine-order response against engine speed (run-up), CSV/JSON and SVG plot.
+    Runup(runup::Args),
+    /// Natural frequencies against engine speed, order lines and critical speeds.
+    Campbell(campbell::Args),
 }
 
 /// Runs the chosen subcommand.
 pub fn run(cli: Cli) -> anyhow::Result<()> {
     match cli.command {
         Command::Modal(args) => modal::run(args),
+        Command::Harmonic(args) => harmonic::run(args),
+        Command::Runup(args) => runup::run(args),
+        Command::Campbell(args) => campbell::run(args),
     }
 }
 

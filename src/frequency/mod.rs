@@ -218,8 +218,8 @@ pub struct ForcedResponse {
 
 #[derive(Debug)]
 enum Solver {
-    Modal(modal_sum::ModalSolver),
-    Direct(direct::DirectSolver),
+    Modal(Box<modal_sum::ModalSolver>),
+    Direct(Box<direct::DirectSolver>),
 }
 
 impl ForcedResponse {
@@ -273,22 +273,22 @@ impl ForcedResponse {
             assembly.reduce_force(dof, value, &mut force);
         }
         let solver = match options.method {
-            Method::Modal => Solver::Modal(modal_sum::ModalSolver::new(
+            Method::Modal => Solver::Modal(Box::new(modal_sum::ModalSolver::new(
                 assembly,
                 configuration,
                 modes,
                 options,
                 &force,
                 outputs,
-            )),
-            Method::Direct => Solver::Direct(direct::DirectSolver::new(
+            ))),
+            Method::Direct => Solver::Direct(Box::new(direct::DirectSolver::new(
                 assembly,
                 configuration,
                 modes,
                 options.modal_damping,
                 &force,
                 outputs,
-            )),
+            ))),
         };
         ForcedResponse { solver }
     }
@@ -349,7 +349,7 @@ pub fn harmonic(
     amplitude: f64,
     frequencies_hz: &[f64],
 ) -> Result<HarmonicResponse, FrequencyError> {
-    if let Some(&v) = frequencies_hz.iter().find(|&&v| !(v > 0.0)) {
+    if let Some(&v) = frequencies_hz.iter().find(|&&v| !v.is_finite() || v <= 0.0) {
         return Err(FrequencyError::NotPositive {
             field: "frequencies".into(),
             value: v,

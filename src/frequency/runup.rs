@@ -267,7 +267,7 @@ fn amplitude(value: &toml::Value) -> Result<Amplitude, String> {
             return Err(format!("row {row}: {expected}"));
         };
         if let Some(&(last, _)) = table.last()
-            && !(r > last)
+            && r.partial_cmp(&last) != Some(std::cmp::Ordering::Greater)
         {
             return Err(format!(
                 "rpm {r} after {last}: rows must be in ascending rpm"
