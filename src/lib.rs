@@ -2,10 +2,12 @@
 //!
 //! Layers, each depending only on the ones above it (see the README's Architecture section):
 //! [`model`] (model file) -> [`assembly`] (DOFs, constraints, matrices) -> [`laws`] (constitutive
-//! laws) -> [`modal`] (eigenproblem per configuration) -> [`transient`] (time integration);
-//! [`signal`] (IAS demodulation, order tracking, synthetic probe) stands on slices of samples.
+//! laws) -> [`modal`] (eigenproblem per configuration) -> [`transient`] (time integration) and
+//! [`frequency`] (forced response, run-up, Campbell data); [`signal`] (IAS demodulation, order
+//! tracking, synthetic probe) stands on slices of samples.
 
 pub mod assembly;
+pub mod frequency;
 pub mod laws;
 pub mod modal;
 pub mod model;

@@ -1,9 +1,13 @@
 //! Command-line interface: one module per subcommand.
 
+mod campbell;
+mod harmonic;
 pub mod ias;
 mod modal;
 pub mod orders;
+mod plot;
 pub mod probe;
+mod runup;
 mod table;
 mod transient;
 
@@ -31,6 +35,12 @@ enum Command {
     Probe(probe::Args),
     /// Time response to a scenario: non-linear pseudo-modal or full-coordinate Newmark.
     Transient(transient::Args),
+    /// Steady-state speed response of every node to one harmonic torque.
+    Harmonic(harmonic::Args),
+    /// Engine-order response against engine speed (run-up), CSV/JSON and SVG plot.
+    Runup(runup::Args),
+    /// Natural frequencies against engine speed, order lines and critical speeds.
+    Campbell(campbell::Args),
 }
 
 /// Runs the chosen subcommand.
@@ -41,6 +51,9 @@ pub fn run(cli: Cli) -> anyhow::Result<()> {
         Command::Orders(args) => orders::run(args),
         Command::Probe(args) => probe::run(args),
         Command::Transient(args) => transient::run(args),
+        Command::Harmonic(args) => harmonic::run(args),
+        Command::Runup(args) => runup::run(args),
+        Command::Campbell(args) => campbell::run(args),
     }
 }
 
