@@ -26,7 +26,6 @@ mod campbell;
 mod direct;
 mod lu;
 mod modal_sum;
-mod refine;
 pub mod runup;
 
 pub use campbell::{CriticalSpeed, critical_speeds};
@@ -239,8 +238,7 @@ impl ForcedResponse {
             Method::Direct => None,
         };
         let system = LinearSystem::new(assembly, configuration);
-        let mut modes = modal::solve_system(assembly, &system, count)?;
-        refine::refine(assembly, &system, &mut modes);
+        let modes = modal::solve_system(assembly, &system, count)?;
         Ok(Self::with_modes(
             assembly,
             configuration,
@@ -251,8 +249,7 @@ impl ForcedResponse {
         ))
     }
 
-    /// As [`ForcedResponse::new`] with modes already computed (used as given: `new` also
-    /// refines them by a Rayleigh-Ritz step, see the module `refine`; the lowest `options.modes` of
+    /// As [`ForcedResponse::new`] with modes already computed (the lowest `options.modes` of
     /// them are used by the modal method; the direct method builds `C_modal` from all given).
     #[track_caller]
     pub fn with_modes(
