@@ -58,73 +58,83 @@ fn transient_runup_through_probe_ias_and_orders_matches_the_harmonic_prediction(
     let mut sim = Simulator::new(&model, options).unwrap();
     sim.initialize(rpm0, mean_torque).unwrap();
     let input = sim.assembly().input;
+    let nodes = [input, 1]; // flywheel, gearbox
     let steps = (duration / 1e-4) as usize;
-    let (mut time, mut speed) = (Vec::with_capacity(steps), Vec::with_capacity(steps));
+    let mut time = Vec::with_capacity(steps);
+    let mut speed = vec![Vec::with_capacity(steps); nodes.len()];
     for _ in 0..steps {
         time.push(sim.time());
-        speed.push(sim.speed(input));
+        for (s, &n) in speed.iter_mut().zip(&nodes) {
+            s.push(sim.speed(n));
+        }
         let torque = mean_torque + amplitude * (order * sim.angle(input)).sin();
         sim.step(torque).unwrap();
     }
 
-    // The measurement chain: probe -> IAS -> order tracking.
-    let history = AngleHistory::from_speed(&time, &speed).unwrap();
-    let probe = probe_signal(&history, &ProbeOptions::new(60, 50_000.0)).unwrap();
-    let ias = demodulate(&probe.time, &probe.voltage, &IasOptions::new(60)).unwrap();
-    let demodulated = AngleHistory::from_speed(&ias.time, &ias.speed).unwrap();
+    // The measurement chain for each node: probe -> IAS -> order tracking.
     let orders = OrderOptions {
         orders: vec![order],
         ..OrderOptions::default()
     };
-    let spectrum = order_track(&demodulated, &orders).unwrap();
+    let spectra: Vec<_> = speed
+        .iter()
+        .map(|s| {
+            let history = AngleHistory::from_speed(&time, s).unwrap();
+            let probe = probe_signal(&history, &ProbeOptions::new(60, 50_000.0)).unwrap();
+            let ias = demodulate(&probe.time, &probe.voltage, &IasOptions::new(60)).unwrap();
+            let demodulated = AngleHistory::from_speed(&ias.time, &ias.speed).unwrap();
+            order_track(&demodulated, &orders).unwrap()
+        })
+        .collect();
     assert!(
-        spectrum.blocks.len() > 50,
+        spectra[0].blocks.len() > 50,
         "{} blocks",
-        spectrum.blocks.len()
+        spectra[0].blocks.len()
     );
 
-    // The prediction: linearized response at the block's mean speed.
+    // The prediction: linearized response at each block's mean speed.
     let asm = Assembly::new(&model).unwrap();
     let cfg = Configuration::default_for(&asm);
     let modes = driveline::modal::solve(&asm, &cfg, None).unwrap();
-    let f2 = modes.frequencies_hz()[2];
-    let critical = 60.0 * f2 / order;
+    let critical = 60.0 * modes.frequencies_hz()[2] / order;
     assert!(
         (1500.0..2200.0).contains(&critical),
         "critical speed {critical}"
     );
-    let rpm: Vec<f64> = spectrum.blocks.iter().map(|b| b.rpm).collect();
-    let frequencies: Vec<f64> = rpm.iter().map(|r| order * r / 60.0).collect();
     let hopts = HarmonicOptions {
         modal_damping: zeta,
         method: Method::Modal,
         modes: None,
     };
-    let predicted = harmonic(&asm, &cfg, &hopts, input, amplitude, &frequencies).unwrap();
-
     let (mut compared, mut worst) = (0, 0.0f64);
-    for (k, block) in spectrum.blocks.iter().enumerate() {
-        // Away from the peak (half-power band ~ +-zeta) and from the ends of the record.
-        if (block.rpm / critical - 1.0).abs() < 0.15
-            || block.rpm < rpm0 + 30.0
-            || block.rpm > rpm1 - 30.0
-        {
-            continue;
+    for (spectrum, &node) in spectra.iter().zip(&nodes) {
+        let frequencies: Vec<f64> = spectrum
+            .blocks
+            .iter()
+            .map(|b| order * b.rpm / 60.0)
+            .collect();
+        let predicted = harmonic(&asm, &cfg, &hopts, input, amplitude, &frequencies).unwrap();
+        for (k, block) in spectrum.blocks.iter().enumerate() {
+            // Away from the peak (half-power band ~ +-zeta) and from the ends of the record.
+            let near_peak = (block.rpm / critical - 1.0).abs() < 0.15;
+            if near_peak || block.rpm < rpm0 + 30.0 || block.rpm > rpm1 - 30.0 {
+                continue;
+            }
+            let measured = block.amplitudes[0];
+            let expected = predicted.speed_amplitude[node][k];
+            let error = (measured / expected - 1.0).abs();
+            worst = worst.max(error);
+            compared += 1;
+            assert!(
+                error < 0.05,
+                "node {node} at {:.0} rpm: measured {measured:.5} rad/s, predicted {expected:.5}",
+                block.rpm
+            );
         }
-        let measured = block.amplitudes[0];
-        let expected = predicted.speed_amplitude[input][k];
-        let error = (measured / expected - 1.0).abs();
-        worst = worst.max(error);
-        compared += 1;
-        assert!(
-            error < 0.05,
-            "at {:.0} rpm: measured {measured:.5} rad/s, predicted {expected:.5} rad/s",
-            block.rpm
-        );
     }
-    assert!(compared > 20, "only {compared} blocks compared");
-    // The measured peak sits at the critical speed (within the 8-revolution block spacing).
-    let peak = spectrum
+    assert!(compared > 40, "only {compared} blocks compared");
+    // The gearbox's measured peak sits at the critical speed (within the block spacing).
+    let peak = spectra[1]
         .blocks
         .iter()
         .max_by(|a, b| a.amplitudes[0].total_cmp(&b.amplitudes[0]))
@@ -134,5 +144,5 @@ fn transient_runup_through_probe_ias_and_orders_matches_the_harmonic_prediction(
         "peak at {} rpm, critical {critical}",
         peak.rpm
     );
-    eprintln!("compared {compared} blocks, worst relative difference {worst:.4}");
+    eprintln!("compared {compared} blocks, worst relative difference {worst:.2e}");
 }
