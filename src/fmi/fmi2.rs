@@ -1,0 +1,596 @@
+//! FMI 2.0 C ABI: every function of `fmi2Functions.h` (common, co-simulation and, returning an
+//! error, model exchange). Each checks its arguments and hands on to [`Slave`] through
+//! [`guard`].
+
+use super::slave::{SlaveError, Status};
+use super::variables::VarType;
+use super::{
+    Call, Fmi2Logger, FmuStateBox, Instance, Logger, c_str, guard, instantiate_slave,
+    log_without_instance, null_argument, path_from_file_uri, phase, slice, slice_mut,
+};
+use std::ffi::{c_char, c_int, c_uint, c_void};
+
+type Component = *mut c_void;
+type Fmi2Status = c_int;
+type Fmi2Boolean = c_int;
+type Vr = c_uint;
+
+/// `fmi2CallbackFunctions`.
+#[repr(C)]
+pub struct CallbackFunctions {
+    logger: Option<Fmi2Logger>,
+    allocate_memory: Option<unsafe extern "C" fn(usize, usize) -> *mut c_void>,
+    free_memory: Option<unsafe extern "C" fn(*mut c_void)>,
+    step_finished: Option<unsafe extern "C" fn(*mut c_void, c_int)>,
+    component_environment: *mut c_void,
+}
+
+fn st(s: Status) -> Fmi2Status {
+    s as Fmi2Status
+}
+
+/// Runs `body` on the instance behind `c` under the guard.
+fn with(
+    c: Component,
+    call: Call,
+    name: &'static str,
+    body: impl FnOnce(&mut Instance) -> Result<Status, SlaveError>,
+) -> Fmi2Status {
+    // SAFETY: `c` comes from the importer, which by the FMI contract passes null or a live
+    // instance returned by fmi2Instantiate, from one thread at a time.
+    st(unsafe { guard(c, call, name, body) })
+}
+
+/// `fmi2GetTypesPlatform`.
+#[unsafe(no_mangle)]
+pub extern "C" fn fmi2GetTypesPlatform() -> *const c_char {
+    c"default".as_ptr()
+}
+
+/// `fmi2GetVersion`.
+#[unsafe(no_mangle)]
+pub extern "C" fn fmi2GetVersion() -> *const c_char {
+    c"2.0".as_ptr()
+}
+
+/// `fmi2Instantiate`: reads the model from the resources folder and checks the GUID.
+///
+/// # Safety
+/// The arguments follow the FMI 2.0 contract: strings NUL-terminated or null, `functions`
+/// null or a valid `fmi2CallbackFunctions`.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn fmi2Instantiate(
+    instance_name: *const c_char,
+    fmu_type: c_int,
+    guid: *const c_char,
+    resource_location: *const c_char,
+    functions: *const CallbackFunctions,
+    _visible: Fmi2Boolean,
+    logging_on: Fmi2Boolean,
+) -> Component {
+    let result = std::panic::catch_unwind(|| {
+        if functions.is_null() {
+            return std::ptr::null_mut();
+        }
+        // SAFETY: non-null and valid by the contract; the two fields are copied out now.
+        let (cb, env) = unsafe { ((*functions).logger, (*functions).component_environment) };
+        let logger = Logger::Fmi2(cb, env);
+        // SAFETY: NUL-terminated or null by the contract.
+        let name = unsafe { c_str(instance_name) }
+            .unwrap_or("Driveline")
+            .to_string();
+        let fail = |msg: String| {
+            log_without_instance(&logger, &name, &format!("fmi2Instantiate: {msg}"));
+            std::ptr::null_mut()
+        };
+        if fmu_type != 1 {
+            return fail(format!(
+                "fmuType {fmu_type}: this FMU supports co-simulation (1) only"
+            ));
+        }
+        // SAFETY: as above.
+        let Some(uri) = (unsafe { c_str(resource_location) }) else {
+            return fail("fmuResourceLocation is null or not UTF-8".into());
+        };
+        let Some(dir) = path_from_file_uri(uri) else {
+            return fail(format!("fmuResourceLocation '{uri}' is not a file:// URI"));
+        };
+        // SAFETY: as above.
+        let token = unsafe { c_str(guid) };
+        match instantiate_slave(&dir, token) {
+            Ok(slave) => {
+                let inst = Instance::new(&name, Logger::Fmi2(cb, env), logging_on != 0, slave);
+                Box::into_raw(Box::new(inst)) as Component
+            }
+            Err(msg) => fail(msg),
+        }
+    });
+    result.unwrap_or(std::ptr::null_mut())
+}
+
+/// `fmi2FreeInstance`.
+///
+/// # Safety
+/// `c` is null or a live instance, not used afterwards.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn fmi2FreeInstance(c: Component) {
+    if !c.is_null() {
+        // SAFETY: a live `Box<Instance>` from fmi2Instantiate, freed exactly once.
+        let _ = std::panic::catch_unwind(|| drop(unsafe { Box::from_raw(c as *mut Instance) }));
+    }
+}
+
+/// `fmi2SetDebugLogging`.
+#[unsafe(no_mangle)]
+pub extern "C" fn fmi2SetDebugLogging(
+    c: Component,
+    logging_on: Fmi2Boolean,
+    _n: usize,
+    _categories: *const *const c_char,
+) -> Fmi2Status {
+    with(c, Call::SetDebugLogging, "fmi2SetDebugLogging", |i| {
+        i.set_logging(logging_on != 0);
+        Ok(Status::Ok)
+    })
+}
+
+/// `fmi2SetupExperiment`: the start time; tolerance and stop time are not used.
+#[unsafe(no_mangle)]
+pub extern "C" fn fmi2SetupExperiment(
+    c: Component,
+    _tol_defined: Fmi2Boolean,
+    _tol: f64,
+    start: f64,
+    _stop_defined: Fmi2Boolean,
+    _stop: f64,
+) -> Fmi2Status {
+    with(c, Call::SetupExperiment, "fmi2SetupExperiment", |i| {
+        i.slave.set_start_time(start)?;
+        i.last_successful_time = start;
+        Ok(Status::Ok)
+    })
+}
+
+/// `fmi2EnterInitializationMode`.
+#[unsafe(no_mangle)]
+pub extern "C" fn fmi2EnterInitializationMode(c: Component) -> Fmi2Status {
+    with(
+        c,
+        Call::EnterInitializationMode,
+        "fmi2EnterInitializationMode",
+        |i| {
+            i.phase = phase::INITIALIZATION;
+            Ok(Status::Ok)
+        },
+    )
+}
+
+/// `fmi2ExitInitializationMode`: applies the parameters and builds the engine.
+#[unsafe(no_mangle)]
+pub extern "C" fn fmi2ExitInitializationMode(c: Component) -> Fmi2Status {
+    with(
+        c,
+        Call::ExitInitializationMode,
+        "fmi2ExitInitializationMode",
+        |i| {
+            i.slave.exit_initialization()?;
+            i.last_successful_time = i.slave.time();
+            i.phase = phase::STEP_COMPLETE;
+            Ok(Status::Ok)
+        },
+    )
+}
+
+/// `fmi2Terminate`.
+#[unsafe(no_mangle)]
+pub extern "C" fn fmi2Terminate(c: Component) -> Fmi2Status {
+    with(c, Call::Terminate, "fmi2Terminate", |i| {
+        i.phase = phase::TERMINATED;
+        Ok(Status::Ok)
+    })
+}
+
+/// `fmi2Reset`.
+#[unsafe(no_mangle)]
+pub extern "C" fn fmi2Reset(c: Component) -> Fmi2Status {
+    with(c, Call::Reset, "fmi2Reset", |i| {
+        i.slave.reset();
+        i.phase = phase::INSTANTIATED;
+        Ok(Status::Ok)
+    })
+}
+
+/// `fmi2GetReal`.
+///
+/// # Safety
+/// `vr` and `value` point to `nvr` elements (or are unused when `nvr` is 0).
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn fmi2GetReal(
+    c: Component,
+    vr: *const Vr,
+    nvr: usize,
+    value: *mut f64,
+) -> Fmi2Status {
+    with(c, Call::GetValues, "fmi2GetReal", |i| {
+        // SAFETY: `nvr` elements by the contract.
+        let vrs = unsafe { slice(vr, nvr) }.ok_or(null_argument("vr"))?;
+        // SAFETY: `nvr` writable elements by the contract.
+        let out = unsafe { slice_mut(value, nvr) }.ok_or(null_argument("value"))?;
+        i.slave.get(vrs, out, VarType::Real)?;
+        Ok(Status::Ok)
+    })
+}
+
+/// `fmi2GetInteger` (`solver.modes`).
+///
+/// # Safety
+/// As [`fmi2GetReal`].
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn fmi2GetInteger(
+    c: Component,
+    vr: *const Vr,
+    nvr: usize,
+    value: *mut c_int,
+) -> Fmi2Status {
+    with(c, Call::GetValues, "fmi2GetInteger", |i| {
+        // SAFETY: `nvr` elements by the contract.
+        let vrs = unsafe { slice(vr, nvr) }.ok_or(null_argument("vr"))?;
+        // SAFETY: `nvr` writable elements by the contract.
+        let out = unsafe { slice_mut(value, nvr) }.ok_or(null_argument("value"))?;
+        let mut tmp = vec![0.0; nvr];
+        i.slave.get(vrs, &mut tmp, VarType::Integer)?;
+        for (o, t) in out.iter_mut().zip(tmp) {
+            *o = t as c_int;
+        }
+        Ok(Status::Ok)
+    })
+}
+
+/// `fmi2GetBoolean`: the FMU has no Boolean variables.
+///
+/// # Safety
+/// As [`fmi2GetReal`].
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn fmi2GetBoolean(
+    c: Component,
+    vr: *const Vr,
+    nvr: usize,
+    _value: *mut Fmi2Boolean,
+) -> Fmi2Status {
+    with(c, Call::GetValues, "fmi2GetBoolean", |i| {
+        // SAFETY: `nvr` elements by the contract.
+        let vrs = unsafe { slice(vr, nvr) }.ok_or(null_argument("vr"))?;
+        i.slave.no_variables_of_type(vrs, "Boolean")?;
+        Ok(Status::Ok)
+    })
+}
+
+/// `fmi2GetString`: the FMU has no String variables.
+///
+/// # Safety
+/// As [`fmi2GetReal`].
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn fmi2GetString(
+    c: Component,
+    vr: *const Vr,
+    nvr: usize,
+    _value: *mut *const c_char,
+) -> Fmi2Status {
+    with(c, Call::GetValues, "fmi2GetString", |i| {
+        // SAFETY: `nvr` elements by the contract.
+        let vrs = unsafe { slice(vr, nvr) }.ok_or(null_argument("vr"))?;
+        i.slave.no_variables_of_type(vrs, "String")?;
+        Ok(Status::Ok)
+    })
+}
+
+/// `fmi2SetReal`: the input any time, parameters before initialization.
+///
+/// # Safety
+/// As [`fmi2GetReal`].
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn fmi2SetReal(
+    c: Component,
+    vr: *const Vr,
+    nvr: usize,
+    value: *const f64,
+) -> Fmi2Status {
+    with(c, Call::SetValues, "fmi2SetReal", |i| {
+        // SAFETY: `nvr` elements by the contract.
+        let vrs = unsafe { slice(vr, nvr) }.ok_or(null_argument("vr"))?;
+        // SAFETY: `nvr` elements by the contract.
+        let vals = unsafe { slice(value, nvr) }.ok_or(null_argument("value"))?;
+        i.slave.set(vrs, vals, VarType::Real)?;
+        Ok(Status::Ok)
+    })
+}
+
+/// `fmi2SetInteger` (`solver.modes`).
+///
+/// # Safety
+/// As [`fmi2GetReal`].
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn fmi2SetInteger(
+    c: Component,
+    vr: *const Vr,
+    nvr: usize,
+    value: *const c_int,
+) -> Fmi2Status {
+    with(c, Call::SetValues, "fmi2SetInteger", |i| {
+        // SAFETY: `nvr` elements by the contract.
+        let vrs = unsafe { slice(vr, nvr) }.ok_or(null_argument("vr"))?;
+        // SAFETY: `nvr` elements by the contract.
+        let vals = unsafe { slice(value, nvr) }.ok_or(null_argument("value"))?;
+        let vals: Vec<f64> = vals.iter().map(|&x| x as f64).collect();
+        i.slave.set(vrs, &vals, VarType::Integer)?;
+        Ok(Status::Ok)
+    })
+}
+
+/// `fmi2SetBoolean`: the FMU has no Boolean variables.
+///
+/// # Safety
+/// As [`fmi2GetReal`].
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn fmi2SetBoolean(
+    c: Component,
+    vr: *const Vr,
+    nvr: usize,
+    _value: *const Fmi2Boolean,
+) -> Fmi2Status {
+    with(c, Call::SetValues, "fmi2SetBoolean", |i| {
+        // SAFETY: `nvr` elements by the contract.
+        let vrs = unsafe { slice(vr, nvr) }.ok_or(null_argument("vr"))?;
+        i.slave.no_variables_of_type(vrs, "Boolean")?;
+        Ok(Status::Ok)
+    })
+}
+
+/// `fmi2SetString`: the FMU has no String variables.
+///
+/// # Safety
+/// As [`fmi2GetReal`].
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn fmi2SetString(
+    c: Component,
+    vr: *const Vr,
+    nvr: usize,
+    _value: *const *const c_char,
+) -> Fmi2Status {
+    with(c, Call::SetValues, "fmi2SetString", |i| {
+        // SAFETY: `nvr` elements by the contract.
+        let vrs = unsafe { slice(vr, nvr) }.ok_or(null_argument("vr"))?;
+        i.slave.no_variables_of_type(vrs, "String")?;
+        Ok(Status::Ok)
+    })
+}
+
+/// `fmi2GetFMUstate`: a new state, or overwrites `*state` when it is one already.
+///
+/// # Safety
+/// `state` points to a writable handle, null or from this FMU.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn fmi2GetFMUstate(c: Component, state: *mut *mut c_void) -> Fmi2Status {
+    with(c, Call::FmuState, "fmi2GetFMUstate", |i| {
+        // SAFETY: a single writable handle by the contract.
+        let handle = unsafe { slice_mut(state, 1) }.ok_or(null_argument("FMUstate"))?;
+        let snapshot = i.slave.snapshot();
+        if handle[0].is_null() {
+            handle[0] = FmuStateBox::into_raw(snapshot);
+        } else {
+            // SAFETY: a non-null handle is a state of this FMU by the contract (magic-checked).
+            unsafe { FmuStateBox::get(handle[0]) }?.state = snapshot;
+        }
+        Ok(Status::Ok)
+    })
+}
+
+/// `fmi2SetFMUstate`.
+///
+/// # Safety
+/// `state` is a live state of this FMU.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn fmi2SetFMUstate(c: Component, state: *mut c_void) -> Fmi2Status {
+    with(c, Call::FmuState, "fmi2SetFMUstate", |i| {
+        // SAFETY: a live state by the contract (magic-checked).
+        let s = unsafe { FmuStateBox::get(state) }?;
+        i.slave.restore(&s.state)?;
+        i.phase = if i.slave.is_initialized() {
+            phase::STEP_COMPLETE
+        } else {
+            phase::INSTANTIATED
+        };
+        i.last_successful_time = i.slave.time();
+        Ok(Status::Ok)
+    })
+}
+
+/// `fmi2FreeFMUstate`.
+///
+/// # Safety
+/// `state` points to a handle that is null or a live state of this FMU.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn fmi2FreeFMUstate(c: Component, state: *mut *mut c_void) -> Fmi2Status {
+    with(c, Call::FmuState, "fmi2FreeFMUstate", |_| {
+        // SAFETY: a single writable handle by the contract.
+        let Some(handle) = (unsafe { slice_mut(state, 1) }) else {
+            return Ok(Status::Ok);
+        };
+        if !handle[0].is_null() {
+            // SAFETY: a live state, not used after this call.
+            unsafe { FmuStateBox::free(handle[0]) }?;
+            handle[0] = std::ptr::null_mut();
+        }
+        Ok(Status::Ok)
+    })
+}
+
+/// `fmi2SerializedFMUstateSize`.
+///
+/// # Safety
+/// `state` is a live state; `size` is writable.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn fmi2SerializedFMUstateSize(
+    c: Component,
+    state: *mut c_void,
+    size: *mut usize,
+) -> Fmi2Status {
+    with(c, Call::FmuState, "fmi2SerializedFMUstateSize", |_| {
+        // SAFETY: a live state by the contract.
+        let s = unsafe { FmuStateBox::get(state) }?;
+        // SAFETY: one writable element.
+        let out = unsafe { slice_mut(size, 1) }.ok_or(null_argument("size"))?;
+        out[0] = s.state.to_bytes().len();
+        Ok(Status::Ok)
+    })
+}
+
+/// `fmi2SerializeFMUstate`.
+///
+/// # Safety
+/// `state` is a live state; `buffer` holds `size` writable bytes.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn fmi2SerializeFMUstate(
+    c: Component,
+    state: *mut c_void,
+    buffer: *mut c_char,
+    size: usize,
+) -> Fmi2Status {
+    with(c, Call::FmuState, "fmi2SerializeFMUstate", |_| {
+        // SAFETY: a live state by the contract.
+        let bytes = unsafe { FmuStateBox::get(state) }?.state.to_bytes();
+        if bytes.len() != size {
+            return Err(SlaveError::BadArgument(format!(
+                "size = {size}, the serialized state has {} bytes",
+                bytes.len()
+            )));
+        }
+        // SAFETY: `size` writable bytes by the contract.
+        let out = unsafe { slice_mut(buffer as *mut u8, size) }
+            .ok_or(null_argument("serializedState"))?;
+        out.copy_from_slice(&bytes);
+        Ok(Status::Ok)
+    })
+}
+
+/// `fmi2DeSerializeFMUstate`: checks version and checksum.
+///
+/// # Safety
+/// `buffer` holds `size` bytes; `state` points to a writable handle.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn fmi2DeSerializeFMUstate(
+    c: Component,
+    buffer: *const c_char,
+    size: usize,
+    state: *mut *mut c_void,
+) -> Fmi2Status {
+    with(c, Call::FmuState, "fmi2DeSerializeFMUstate", |_| {
+        // SAFETY: `size` bytes by the contract.
+        let bytes =
+            unsafe { slice(buffer as *const u8, size) }.ok_or(null_argument("serializedState"))?;
+        // SAFETY: one writable handle.
+        let handle = unsafe { slice_mut(state, 1) }.ok_or(null_argument("FMUstate"))?;
+        let s = super::slave::SlaveState::from_bytes(bytes)?;
+        if handle[0].is_null() {
+            handle[0] = FmuStateBox::into_raw(s);
+        } else {
+            // SAFETY: a state of this FMU by the contract (magic-checked).
+            unsafe { FmuStateBox::get(handle[0]) }?.state = s;
+        }
+        Ok(Status::Ok)
+    })
+}
+
+/// `fmi2DoStep`: `round(h / solver.step)` internal steps with the input held.
+#[unsafe(no_mangle)]
+pub extern "C" fn fmi2DoStep(
+    c: Component,
+    t: f64,
+    h: f64,
+    _no_set_prior: Fmi2Boolean,
+) -> Fmi2Status {
+    with(c, Call::DoStep, "fmi2DoStep", |i| {
+        let r = i.slave.do_step(t, h);
+        i.last_successful_time = i.slave.time();
+        r.map(|()| Status::Ok)
+    })
+}
+
+/// `fmi2GetRealStatus`: `fmi2LastSuccessfulTime` (2).
+///
+/// # Safety
+/// `value` is writable.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn fmi2GetRealStatus(
+    c: Component,
+    kind: c_int,
+    value: *mut f64,
+) -> Fmi2Status {
+    with(c, Call::GetStatus, "fmi2GetRealStatus", |i| {
+        // SAFETY: one writable element.
+        let out = unsafe { slice_mut(value, 1) }.ok_or(null_argument("value"))?;
+        if kind != 2 {
+            return Err(SlaveError::BadArgument(format!(
+                "status kind {kind}: only fmi2LastSuccessfulTime (2) is a Real status"
+            )));
+        }
+        out[0] = i.last_successful_time;
+        Ok(Status::Ok)
+    })
+}
+
+/// `fmi2GetBooleanStatus`: `fmi2Terminated` (3), always false.
+///
+/// # Safety
+/// `value` is writable.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn fmi2GetBooleanStatus(
+    c: Component,
+    kind: c_int,
+    value: *mut Fmi2Boolean,
+) -> Fmi2Status {
+    with(c, Call::GetStatus, "fmi2GetBooleanStatus", |_| {
+        // SAFETY: one writable element.
+        let out = unsafe { slice_mut(value, 1) }.ok_or(null_argument("value"))?;
+        if kind != 3 {
+            return Err(SlaveError::BadArgument(format!(
+                "status kind {kind}: only fmi2Terminated (3) is a Boolean status"
+            )));
+        }
+        out[0] = 0;
+        Ok(Status::Ok)
+    })
+}
+
+/// Exports an FMI 2 function this FMU does not support: it logs and returns Error.
+macro_rules! unsupported {
+    ($name:ident, $why:literal $(, $arg:ident : $ty:ty)*) => {
+        #[doc = concat!("`", stringify!($name), "`: not supported (", $why, "); returns Error.")]
+        #[unsafe(no_mangle)]
+        pub extern "C" fn $name(c: Component $(, $arg: $ty)*) -> Fmi2Status {
+            $(let _ = $arg;)*
+            with(c, Call::Unsupported, stringify!($name), |_| Err(SlaveError::Unsupported($why)))
+        }
+    };
+}
+
+unsupported!(fmi2GetDirectionalDerivative, "no directional derivatives", a: *const Vr, b: usize, d: *const Vr, e: usize, f: *const f64, g: *mut f64);
+unsupported!(fmi2SetRealInputDerivatives, "canInterpolateInputs is false", a: *const Vr, b: usize, d: *const c_int, e: *const f64);
+unsupported!(fmi2GetRealOutputDerivatives, "maxOutputDerivativeOrder is 0", a: *const Vr, b: usize, d: *const c_int, e: *mut f64);
+unsupported!(fmi2CancelStep, "fmi2DoStep never returns fmi2Pending");
+unsupported!(fmi2GetStatus, "fmi2DoStep never returns fmi2Pending", a: c_int, b: *mut c_int);
+unsupported!(fmi2GetIntegerStatus, "no Integer status is defined", a: c_int, b: *mut c_int);
+unsupported!(fmi2GetStringStatus, "fmi2DoStep never returns fmi2Pending", a: c_int, b: *mut *const c_char);
+unsupported!(fmi2EnterEventMode, "co-simulation only, no model exchange");
+unsupported!(fmi2NewDiscreteStates, "co-simulation only, no model exchange", a: *mut c_void);
+unsupported!(
+    fmi2EnterContinuousTimeMode,
+    "co-simulation only, no model exchange"
+);
+unsupported!(fmi2CompletedIntegratorStep, "co-simulation only, no model exchange", a: Fmi2Boolean, b: *mut Fmi2Boolean, d: *mut Fmi2Boolean);
+unsupported!(fmi2SetTime, "co-simulation only, no model exchange", a: f64);
+unsupported!(fmi2SetContinuousStates, "co-simulation only, no model exchange", a: *const f64, b: usize);
+unsupported!(fmi2GetDerivatives, "co-simulation only, no model exchange", a: *mut f64, b: usize);
+unsupported!(fmi2GetEventIndicators, "co-simulation only, no model exchange", a: *mut f64, b: usize);
+unsupported!(fmi2GetContinuousStates, "co-simulation only, no model exchange", a: *mut f64, b: usize);
+unsupported!(fmi2GetNominalsOfContinuousStates, "co-simulation only, no model exchange", a: *mut f64, b: usize);

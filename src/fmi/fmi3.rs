@@ -1,0 +1,600 @@
+//! FMI 3.0 C ABI: every function of `fmi3Functions.h`. Co-simulation without event mode;
+//! model exchange, scheduled execution, clocks and derivatives log and return Error. Each
+//! function checks its arguments and hands on to [`Slave`](super::slave::Slave) through
+//! [`guard`].
+
+use super::slave::{SlaveError, SlaveState, Status};
+use super::variables::VarType;
+use super::{
+    Call, Fmi3Logger, FmuStateBox, Instance, Logger, c_str, guard, instantiate_slave,
+    log_without_instance, null_argument, phase, slice, slice_mut,
+};
+use std::ffi::{c_char, c_int, c_uint, c_void};
+use std::path::PathBuf;
+
+type Inst = *mut c_void;
+type Fmi3Status = c_int;
+type Vr = c_uint;
+
+fn with(
+    c: Inst,
+    call: Call,
+    name: &'static str,
+    body: impl FnOnce(&mut Instance) -> Result<Status, SlaveError>,
+) -> Fmi3Status {
+    // SAFETY: `c` comes from the importer, which by the FMI contract passes null or a live
+    // instance returned by fmi3InstantiateCoSimulation, from one thread at a time.
+    (unsafe { guard(c, call, name, body) }) as Fmi3Status
+}
+
+fn check_counts(nvr: usize, nvalues: usize) -> Result<(), SlaveError> {
+    if nvr != nvalues {
+        return Err(SlaveError::BadArgument(format!(
+            "nValues = {nvalues} but nValueReferences = {nvr} (all variables are scalars)"
+        )));
+    }
+    Ok(())
+}
+
+/// `fmi3GetVersion`.
+#[unsafe(no_mangle)]
+pub extern "C" fn fmi3GetVersion() -> *const c_char {
+    c"3.0".as_ptr()
+}
+
+/// `fmi3InstantiateCoSimulation`: reads the model from the resources folder (a native path)
+/// and checks the instantiation token. Event mode and early return are not offered.
+///
+/// # Safety
+/// Strings NUL-terminated or null, as the FMI 3.0 contract says.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn fmi3InstantiateCoSimulation(
+    instance_name: *const c_char,
+    token: *const c_char,
+    resource_path: *const c_char,
+    _visible: bool,
+    logging_on: bool,
+    event_mode_used: bool,
+    _early_return_allowed: bool,
+    _required_intermediate: *const Vr,
+    _n_required_intermediate: usize,
+    environment: *mut c_void,
+    log_message: Option<Fmi3Logger>,
+    _intermediate_update: *mut c_void,
+) -> Inst {
+    let result = std::panic::catch_unwind(|| {
+        let logger = Logger::Fmi3(log_message, environment);
+        // SAFETY: NUL-terminated or null by the contract.
+        let name = unsafe { c_str(instance_name) }
+            .unwrap_or("Driveline")
+            .to_string();
+        let fail = |msg: String| {
+            log_without_instance(
+                &logger,
+                &name,
+                &format!("fmi3InstantiateCoSimulation: {msg}"),
+            );
+            std::ptr::null_mut()
+        };
+        if event_mode_used {
+            return fail(
+                "eventModeUsed = true, but this FMU has no event mode (hasEventMode = false)"
+                    .into(),
+            );
+        }
+        // SAFETY: as above.
+        let Some(path) = (unsafe { c_str(resource_path) }) else {
+            return fail("resourcePath is null or not UTF-8".into());
+        };
+        // SAFETY: as above.
+        let token = unsafe { c_str(token) };
+        match instantiate_slave(&PathBuf::from(path), token) {
+            Ok(slave) => {
+                let inst = Instance::new(
+                    &name,
+                    Logger::Fmi3(log_message, environment),
+                    logging_on,
+                    slave,
+                );
+                Box::into_raw(Box::new(inst)) as Inst
+            }
+            Err(msg) => fail(msg),
+        }
+    });
+    result.unwrap_or(std::ptr::null_mut())
+}
+
+/// `fmi3InstantiateModelExchange`: not supported, logs and returns null.
+///
+/// # Safety
+/// Strings NUL-terminated or null.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn fmi3InstantiateModelExchange(
+    instance_name: *const c_char,
+    _token: *const c_char,
+    _resource_path: *const c_char,
+    _visible: bool,
+    _logging_on: bool,
+    environment: *mut c_void,
+    log_message: Option<Fmi3Logger>,
+) -> Inst {
+    // SAFETY: NUL-terminated or null.
+    let name = unsafe { c_str(instance_name) }.unwrap_or("Driveline");
+    log_without_instance(
+        &Logger::Fmi3(log_message, environment),
+        name,
+        "fmi3InstantiateModelExchange: this FMU supports co-simulation only",
+    );
+    std::ptr::null_mut()
+}
+
+/// `fmi3InstantiateScheduledExecution`: not supported, logs and returns null.
+///
+/// # Safety
+/// Strings NUL-terminated or null.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn fmi3InstantiateScheduledExecution(
+    instance_name: *const c_char,
+    _token: *const c_char,
+    _resource_path: *const c_char,
+    _visible: bool,
+    _logging_on: bool,
+    environment: *mut c_void,
+    log_message: Option<Fmi3Logger>,
+    _clock_update: *mut c_void,
+    _lock: *mut c_void,
+    _unlock: *mut c_void,
+) -> Inst {
+    // SAFETY: NUL-terminated or null.
+    let name = unsafe { c_str(instance_name) }.unwrap_or("Driveline");
+    log_without_instance(
+        &Logger::Fmi3(log_message, environment),
+        name,
+        "fmi3InstantiateScheduledExecution: this FMU supports co-simulation only",
+    );
+    std::ptr::null_mut()
+}
+
+/// `fmi3FreeInstance`.
+///
+/// # Safety
+/// `c` is null or a live instance, not used afterwards.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn fmi3FreeInstance(c: Inst) {
+    if !c.is_null() {
+        // SAFETY: a live `Box<Instance>` from the instantiate function, freed exactly once.
+        let _ = std::panic::catch_unwind(|| drop(unsafe { Box::from_raw(c as *mut Instance) }));
+    }
+}
+
+/// `fmi3SetDebugLogging`.
+#[unsafe(no_mangle)]
+pub extern "C" fn fmi3SetDebugLogging(
+    c: Inst,
+    logging_on: bool,
+    _n: usize,
+    _categories: *const *const c_char,
+) -> Fmi3Status {
+    with(c, Call::SetDebugLogging, "fmi3SetDebugLogging", |i| {
+        i.set_logging(logging_on);
+        Ok(Status::Ok)
+    })
+}
+
+/// `fmi3EnterInitializationMode`: the start time; tolerance and stop time are not used.
+#[unsafe(no_mangle)]
+pub extern "C" fn fmi3EnterInitializationMode(
+    c: Inst,
+    _tol_defined: bool,
+    _tol: f64,
+    start: f64,
+    _stop_defined: bool,
+    _stop: f64,
+) -> Fmi3Status {
+    with(
+        c,
+        Call::EnterInitializationMode,
+        "fmi3EnterInitializationMode",
+        |i| {
+            i.slave.set_start_time(start)?;
+            i.phase = phase::INITIALIZATION;
+            Ok(Status::Ok)
+        },
+    )
+}
+
+/// `fmi3ExitInitializationMode`: builds the engine and enters step mode.
+#[unsafe(no_mangle)]
+pub extern "C" fn fmi3ExitInitializationMode(c: Inst) -> Fmi3Status {
+    with(
+        c,
+        Call::ExitInitializationMode,
+        "fmi3ExitInitializationMode",
+        |i| {
+            i.slave.exit_initialization()?;
+            i.last_successful_time = i.slave.time();
+            i.phase = phase::STEP_COMPLETE;
+            Ok(Status::Ok)
+        },
+    )
+}
+
+/// `fmi3Terminate`.
+#[unsafe(no_mangle)]
+pub extern "C" fn fmi3Terminate(c: Inst) -> Fmi3Status {
+    with(c, Call::Terminate, "fmi3Terminate", |i| {
+        i.phase = phase::TERMINATED;
+        Ok(Status::Ok)
+    })
+}
+
+/// `fmi3Reset`.
+#[unsafe(no_mangle)]
+pub extern "C" fn fmi3Reset(c: Inst) -> Fmi3Status {
+    with(c, Call::Reset, "fmi3Reset", |i| {
+        i.slave.reset();
+        i.phase = phase::INSTANTIATED;
+        Ok(Status::Ok)
+    })
+}
+
+/// `fmi3GetFloat64`.
+///
+/// # Safety
+/// `vr` holds `nvr` elements, `values` `nvalues` writable ones.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn fmi3GetFloat64(
+    c: Inst,
+    vr: *const Vr,
+    nvr: usize,
+    values: *mut f64,
+    nvalues: usize,
+) -> Fmi3Status {
+    with(c, Call::GetValues, "fmi3GetFloat64", |i| {
+        check_counts(nvr, nvalues)?;
+        // SAFETY: `nvr` elements by the contract.
+        let vrs = unsafe { slice(vr, nvr) }.ok_or(null_argument("valueReferences"))?;
+        // SAFETY: `nvalues` writable elements by the contract.
+        let out = unsafe { slice_mut(values, nvalues) }.ok_or(null_argument("values"))?;
+        i.slave.get(vrs, out, VarType::Real)?;
+        Ok(Status::Ok)
+    })
+}
+
+/// `fmi3SetFloat64`.
+///
+/// # Safety
+/// As [`fmi3GetFloat64`].
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn fmi3SetFloat64(
+    c: Inst,
+    vr: *const Vr,
+    nvr: usize,
+    values: *const f64,
+    nvalues: usize,
+) -> Fmi3Status {
+    with(c, Call::SetValues, "fmi3SetFloat64", |i| {
+        check_counts(nvr, nvalues)?;
+        // SAFETY: `nvr` elements by the contract.
+        let vrs = unsafe { slice(vr, nvr) }.ok_or(null_argument("valueReferences"))?;
+        // SAFETY: `nvalues` elements by the contract.
+        let vals = unsafe { slice(values, nvalues) }.ok_or(null_argument("values"))?;
+        i.slave.set(vrs, vals, VarType::Real)?;
+        Ok(Status::Ok)
+    })
+}
+
+/// `fmi3GetInt32` (`solver.modes`).
+///
+/// # Safety
+/// As [`fmi3GetFloat64`].
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn fmi3GetInt32(
+    c: Inst,
+    vr: *const Vr,
+    nvr: usize,
+    values: *mut i32,
+    nvalues: usize,
+) -> Fmi3Status {
+    with(c, Call::GetValues, "fmi3GetInt32", |i| {
+        check_counts(nvr, nvalues)?;
+        // SAFETY: `nvr` elements by the contract.
+        let vrs = unsafe { slice(vr, nvr) }.ok_or(null_argument("valueReferences"))?;
+        // SAFETY: `nvalues` writable elements by the contract.
+        let out = unsafe { slice_mut(values, nvalues) }.ok_or(null_argument("values"))?;
+        let mut tmp = vec![0.0; nvr];
+        i.slave.get(vrs, &mut tmp, VarType::Integer)?;
+        for (o, t) in out.iter_mut().zip(tmp) {
+            *o = t as i32;
+        }
+        Ok(Status::Ok)
+    })
+}
+
+/// `fmi3SetInt32` (`solver.modes`).
+///
+/// # Safety
+/// As [`fmi3GetFloat64`].
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn fmi3SetInt32(
+    c: Inst,
+    vr: *const Vr,
+    nvr: usize,
+    values: *const i32,
+    nvalues: usize,
+) -> Fmi3Status {
+    with(c, Call::SetValues, "fmi3SetInt32", |i| {
+        check_counts(nvr, nvalues)?;
+        // SAFETY: `nvr` elements by the contract.
+        let vrs = unsafe { slice(vr, nvr) }.ok_or(null_argument("valueReferences"))?;
+        // SAFETY: `nvalues` elements by the contract.
+        let vals = unsafe { slice(values, nvalues) }.ok_or(null_argument("values"))?;
+        let vals: Vec<f64> = vals.iter().map(|&x| x as f64).collect();
+        i.slave.set(vrs, &vals, VarType::Integer)?;
+        Ok(Status::Ok)
+    })
+}
+
+/// Exports a getter or setter of a type the FMU has no variables of: Error for any value
+/// reference, OK for none.
+macro_rules! no_variables {
+    ($name:ident, $call:expr, $type_name:literal, $($arg:ident : $ty:ty),*) => {
+        #[doc = concat!("`", stringify!($name), "`: the FMU has no ", $type_name, " variables.")]
+        ///
+        /// # Safety
+        /// `vr` holds `nvr` elements.
+        #[unsafe(no_mangle)]
+        pub unsafe extern "C" fn $name(c: Inst, vr: *const Vr, nvr: usize $(, $arg: $ty)*) -> Fmi3Status {
+            $(let _ = $arg;)*
+            with(c, $call, stringify!($name), |i| {
+                // SAFETY: `nvr` elements by the contract.
+                let vrs = unsafe { slice(vr, nvr) }.ok_or(null_argument("valueReferences"))?;
+                i.slave.no_variables_of_type(vrs, $type_name)?;
+                Ok(Status::Ok)
+            })
+        }
+    };
+}
+
+no_variables!(fmi3GetFloat32, Call::GetValues, "Float32", v: *mut f32, n: usize);
+no_variables!(fmi3GetInt8, Call::GetValues, "Int8", v: *mut i8, n: usize);
+no_variables!(fmi3GetUInt8, Call::GetValues, "UInt8", v: *mut u8, n: usize);
+no_variables!(fmi3GetInt16, Call::GetValues, "Int16", v: *mut i16, n: usize);
+no_variables!(fmi3GetUInt16, Call::GetValues, "UInt16", v: *mut u16, n: usize);
+no_variables!(fmi3GetUInt32, Call::GetValues, "UInt32", v: *mut u32, n: usize);
+no_variables!(fmi3GetInt64, Call::GetValues, "Int64", v: *mut i64, n: usize);
+no_variables!(fmi3GetUInt64, Call::GetValues, "UInt64", v: *mut u64, n: usize);
+no_variables!(fmi3GetBoolean, Call::GetValues, "Boolean", v: *mut bool, n: usize);
+no_variables!(fmi3GetString, Call::GetValues, "String", v: *mut *const c_char, n: usize);
+no_variables!(fmi3GetBinary, Call::GetValues, "Binary", s: *mut usize, v: *mut *const u8, n: usize);
+no_variables!(fmi3GetClock, Call::GetValues, "Clock", v: *mut bool);
+no_variables!(fmi3SetFloat32, Call::SetValues, "Float32", v: *const f32, n: usize);
+no_variables!(fmi3SetInt8, Call::SetValues, "Int8", v: *const i8, n: usize);
+no_variables!(fmi3SetUInt8, Call::SetValues, "UInt8", v: *const u8, n: usize);
+no_variables!(fmi3SetInt16, Call::SetValues, "Int16", v: *const i16, n: usize);
+no_variables!(fmi3SetUInt16, Call::SetValues, "UInt16", v: *const u16, n: usize);
+no_variables!(fmi3SetUInt32, Call::SetValues, "UInt32", v: *const u32, n: usize);
+no_variables!(fmi3SetInt64, Call::SetValues, "Int64", v: *const i64, n: usize);
+no_variables!(fmi3SetUInt64, Call::SetValues, "UInt64", v: *const u64, n: usize);
+no_variables!(fmi3SetBoolean, Call::SetValues, "Boolean", v: *const bool, n: usize);
+no_variables!(fmi3SetString, Call::SetValues, "String", v: *const *const c_char, n: usize);
+no_variables!(fmi3SetBinary, Call::SetValues, "Binary", s: *const usize, v: *const *const u8, n: usize);
+no_variables!(fmi3SetClock, Call::SetValues, "Clock", v: *const bool);
+
+/// `fmi3GetFMUState`: a new state, or overwrites `*state` when it is one already.
+///
+/// # Safety
+/// `state` points to a writable handle, null or from this FMU.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn fmi3GetFMUState(c: Inst, state: *mut *mut c_void) -> Fmi3Status {
+    with(c, Call::FmuState, "fmi3GetFMUState", |i| {
+        // SAFETY: one writable handle by the contract.
+        let handle = unsafe { slice_mut(state, 1) }.ok_or(null_argument("FMUState"))?;
+        let snapshot = i.slave.snapshot();
+        if handle[0].is_null() {
+            handle[0] = FmuStateBox::into_raw(snapshot);
+        } else {
+            // SAFETY: a state of this FMU by the contract (magic-checked).
+            unsafe { FmuStateBox::get(handle[0]) }?.state = snapshot;
+        }
+        Ok(Status::Ok)
+    })
+}
+
+/// `fmi3SetFMUState`.
+///
+/// # Safety
+/// `state` is a live state of this FMU.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn fmi3SetFMUState(c: Inst, state: *mut c_void) -> Fmi3Status {
+    with(c, Call::FmuState, "fmi3SetFMUState", |i| {
+        // SAFETY: a live state by the contract (magic-checked).
+        let s = unsafe { FmuStateBox::get(state) }?;
+        i.slave.restore(&s.state)?;
+        i.phase = if i.slave.is_initialized() {
+            phase::STEP_COMPLETE
+        } else {
+            phase::INSTANTIATED
+        };
+        i.last_successful_time = i.slave.time();
+        Ok(Status::Ok)
+    })
+}
+
+/// `fmi3FreeFMUState`.
+///
+/// # Safety
+/// `state` points to a handle that is null or a live state of this FMU.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn fmi3FreeFMUState(c: Inst, state: *mut *mut c_void) -> Fmi3Status {
+    with(c, Call::FmuState, "fmi3FreeFMUState", |_| {
+        // SAFETY: one writable handle by the contract.
+        let Some(handle) = (unsafe { slice_mut(state, 1) }) else {
+            return Ok(Status::Ok);
+        };
+        if !handle[0].is_null() {
+            // SAFETY: a live state, not used after this call.
+            unsafe { FmuStateBox::free(handle[0]) }?;
+            handle[0] = std::ptr::null_mut();
+        }
+        Ok(Status::Ok)
+    })
+}
+
+/// `fmi3SerializedFMUStateSize`.
+///
+/// # Safety
+/// `state` is a live state; `size` is writable.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn fmi3SerializedFMUStateSize(
+    c: Inst,
+    state: *mut c_void,
+    size: *mut usize,
+) -> Fmi3Status {
+    with(c, Call::FmuState, "fmi3SerializedFMUStateSize", |_| {
+        // SAFETY: a live state by the contract.
+        let s = unsafe { FmuStateBox::get(state) }?;
+        // SAFETY: one writable element.
+        let out = unsafe { slice_mut(size, 1) }.ok_or(null_argument("size"))?;
+        out[0] = s.state.to_bytes().len();
+        Ok(Status::Ok)
+    })
+}
+
+/// `fmi3SerializeFMUState`.
+///
+/// # Safety
+/// `state` is a live state; `buffer` holds `size` writable bytes.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn fmi3SerializeFMUState(
+    c: Inst,
+    state: *mut c_void,
+    buffer: *mut u8,
+    size: usize,
+) -> Fmi3Status {
+    with(c, Call::FmuState, "fmi3SerializeFMUState", |_| {
+        // SAFETY: a live state by the contract.
+        let bytes = unsafe { FmuStateBox::get(state) }?.state.to_bytes();
+        if bytes.len() != size {
+            return Err(SlaveError::BadArgument(format!(
+                "size = {size}, the serialized state has {} bytes",
+                bytes.len()
+            )));
+        }
+        // SAFETY: `size` writable bytes by the contract.
+        let out = unsafe { slice_mut(buffer, size) }.ok_or(null_argument("serializedState"))?;
+        out.copy_from_slice(&bytes);
+        Ok(Status::Ok)
+    })
+}
+
+/// `fmi3DeserializeFMUState`: checks version and checksum.
+///
+/// # Safety
+/// `buffer` holds `size` bytes; `state` points to a writable handle.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn fmi3DeserializeFMUState(
+    c: Inst,
+    buffer: *const u8,
+    size: usize,
+    state: *mut *mut c_void,
+) -> Fmi3Status {
+    with(c, Call::FmuState, "fmi3DeserializeFMUState", |_| {
+        // SAFETY: `size` bytes by the contract.
+        let bytes = unsafe { slice(buffer, size) }.ok_or(null_argument("serializedState"))?;
+        // SAFETY: one writable handle.
+        let handle = unsafe { slice_mut(state, 1) }.ok_or(null_argument("FMUState"))?;
+        let s = SlaveState::from_bytes(bytes)?;
+        if handle[0].is_null() {
+            handle[0] = FmuStateBox::into_raw(s);
+        } else {
+            // SAFETY: a state of this FMU by the contract (magic-checked).
+            unsafe { FmuStateBox::get(handle[0]) }?.state = s;
+        }
+        Ok(Status::Ok)
+    })
+}
+
+/// `fmi3DoStep`: `round(h / solver.step)` internal steps with the input held; never returns
+/// early, never needs event handling.
+///
+/// # Safety
+/// The four output pointers are writable.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn fmi3DoStep(
+    c: Inst,
+    t: f64,
+    h: f64,
+    _no_set_prior: bool,
+    event_handling_needed: *mut bool,
+    terminate_simulation: *mut bool,
+    early_return: *mut bool,
+    last_successful_time: *mut f64,
+) -> Fmi3Status {
+    with(c, Call::DoStep, "fmi3DoStep", |i| {
+        let r = i.slave.do_step(t, h);
+        i.last_successful_time = i.slave.time();
+        // SAFETY: single writable elements by the contract (null checked).
+        unsafe {
+            for (p, name) in [
+                (event_handling_needed, "eventHandlingNeeded"),
+                (terminate_simulation, "terminateSimulation"),
+                (early_return, "earlyReturn"),
+            ] {
+                slice_mut(p, 1).ok_or(null_argument(name))?[0] = false;
+            }
+            slice_mut(last_successful_time, 1).ok_or(null_argument("lastSuccessfulTime"))?[0] =
+                i.last_successful_time;
+        }
+        r.map(|()| Status::Ok)
+    })
+}
+
+/// Exports an FMI 3 function this FMU does not support: it logs and returns Error.
+macro_rules! unsupported {
+    ($name:ident, $why:literal $(, $arg:ident : $ty:ty)*) => {
+        #[doc = concat!("`", stringify!($name), "`: not supported (", $why, "); returns Error.")]
+        #[unsafe(no_mangle)]
+        pub extern "C" fn $name(c: Inst $(, $arg: $ty)*) -> Fmi3Status {
+            $(let _ = $arg;)*
+            with(c, Call::Unsupported, stringify!($name), |_| Err(SlaveError::Unsupported($why)))
+        }
+    };
+}
+
+unsupported!(fmi3EnterEventMode, "hasEventMode is false");
+unsupported!(fmi3GetNumberOfVariableDependencies, "no variable dependencies are provided", a: Vr, b: *mut usize);
+unsupported!(fmi3GetVariableDependencies, "no variable dependencies are provided", a: Vr, b: *mut usize, d: *mut Vr, e: *mut usize, f: *mut c_int, g: usize);
+unsupported!(fmi3GetDirectionalDerivative, "providesDirectionalDerivatives is false", a: *const Vr, b: usize, d: *const Vr, e: usize, f: *const f64, g: usize, k: *mut f64, l: usize);
+unsupported!(fmi3GetAdjointDerivative, "providesAdjointDerivatives is false", a: *const Vr, b: usize, d: *const Vr, e: usize, f: *const f64, g: usize, k: *mut f64, l: usize);
+unsupported!(fmi3EnterConfigurationMode, "no structural parameters");
+unsupported!(fmi3ExitConfigurationMode, "no structural parameters");
+unsupported!(fmi3GetIntervalDecimal, "no clocks", a: *const Vr, b: usize, d: *mut f64, e: *mut c_int);
+unsupported!(fmi3GetIntervalFraction, "no clocks", a: *const Vr, b: usize, d: *mut u64, e: *mut u64, f: *mut c_int);
+unsupported!(fmi3GetShiftDecimal, "no clocks", a: *const Vr, b: usize, d: *mut f64);
+unsupported!(fmi3GetShiftFraction, "no clocks", a: *const Vr, b: usize, d: *mut u64, e: *mut u64);
+unsupported!(fmi3SetIntervalDecimal, "no clocks", a: *const Vr, b: usize, d: *const f64);
+unsupported!(fmi3SetIntervalFraction, "no clocks", a: *const Vr, b: usize, d: *const u64, e: *const u64);
+unsupported!(fmi3SetShiftDecimal, "no clocks", a: *const Vr, b: usize, d: *const f64);
+unsupported!(fmi3SetShiftFraction, "no clocks", a: *const Vr, b: usize, d: *const u64, e: *const u64);
+unsupported!(fmi3EvaluateDiscreteStates, "no event mode");
+unsupported!(fmi3UpdateDiscreteStates, "no event mode", a: *mut bool, b: *mut bool, d: *mut bool, e: *mut bool, f: *mut bool, g: *mut f64);
+unsupported!(
+    fmi3EnterContinuousTimeMode,
+    "co-simulation only, no model exchange"
+);
+unsupported!(fmi3CompletedIntegratorStep, "co-simulation only, no model exchange", a: bool, b: *mut bool, d: *mut bool);
+unsupported!(fmi3SetTime, "co-simulation only, no model exchange", a: f64);
+unsupported!(fmi3SetContinuousStates, "co-simulation only, no model exchange", a: *const f64, b: usize);
+unsupported!(fmi3GetContinuousStateDerivatives, "co-simulation only, no model exchange", a: *mut f64, b: usize);
+unsupported!(fmi3GetEventIndicators, "co-simulation only, no model exchange", a: *mut f64, b: usize);
+unsupported!(fmi3GetContinuousStates, "co-simulation only, no model exchange", a: *mut f64, b: usize);
+unsupported!(fmi3GetNominalsOfContinuousStates, "co-simulation only, no model exchange", a: *mut f64, b: usize);
+unsupported!(fmi3GetNumberOfEventIndicators, "co-simulation only, no model exchange", a: *mut usize);
+unsupported!(fmi3GetNumberOfContinuousStates, "co-simulation only, no model exchange", a: *mut usize);
+unsupported!(
+    fmi3EnterStepMode,
+    "without event mode the FMU enters step mode at fmi3ExitInitializationMode"
+);
+unsupported!(fmi3GetOutputDerivatives, "maxOutputDerivativeOrder is 0", a: *const Vr, b: usize, d: *const i32, e: *mut f64, f: usize);
+unsupported!(fmi3ActivateModelPartition, "scheduled execution is not supported", a: Vr, b: f64);

@@ -1,0 +1,455 @@
+//! The FMI layer: a version-neutral co-simulation [`slave`] over the transient engine, the
+//! [`variables`] table, and thin FMI 2.0 and FMI 3.0 C-ABI layers (`fmi2`, `fmi3`) exported
+//! from the `cdylib`. This module tree is the only place of the crate with `unsafe`.
+//!
+//! Call flow (like the Reference-FMUs): an exported `fmi2DoStep`/`fmi3DoStep` calls [`guard`]
+//! with the value of the one allowed-state table ([`Call::allowed`]); the guard checks the
+//! instance pointer, the state, runs the body under `catch_unwind`, maps a [`SlaveError`] to a
+//! [`Status`] through [`SlaveError::status`] (the one mapping), logs it through the importer's
+//! callback and escalates the instance state (Error -> `ERROR`, a panic -> Fatal). The body
+//! converts the C arguments and calls [`slave::Slave`], which owns the model, the parameter
+//! values and the [`crate::transient::Simulator`]. No global mutable state: everything lives
+//! in the boxed [`Instance`] the importer holds.
+
+mod fmi2;
+mod fmi3;
+pub mod slave;
+pub mod variables;
+
+use crate::model::Model;
+use slave::{Slave, SlaveError, Status, fnv1a64};
+use std::ffi::{CString, c_char, c_int, c_void};
+use std::path::{Path, PathBuf};
+use variables::VariableTable;
+
+/// The model identifier: the name of the shared library and of the FMI archive.
+pub const MODEL_IDENTIFIER: &str = "Driveline";
+
+/// File names of the model inside the FMU's `resources/` folder, tried in order.
+pub const RESOURCE_MODEL_FILES: [&str; 2] = ["model.toml", "model.json"];
+
+/// The FMI 2 GUID / FMI 3 instantiation token of a model: a hash of the variable table and the
+/// model file text, so that a binary rejects resources that do not match its description.
+pub fn instantiation_token(model_text: &str, table: &VariableTable) -> String {
+    let mut data = table.fingerprint().into_bytes();
+    data.push(0);
+    data.extend_from_slice(model_text.as_bytes());
+    let a = fnv1a64(&data, 0xcbf2_9ce4_8422_2325);
+    let b = fnv1a64(&data, 0x6c62_272e_07bb_0142);
+    format!(
+        "{{{:08x}-{:04x}-{:04x}-{:04x}-{:012x}}}",
+        a >> 32,
+        (a >> 16) & 0xffff,
+        a & 0xffff,
+        b >> 48,
+        b & 0xffff_ffff_ffff
+    )
+}
+
+/// Loads the model from an unpacked FMU's resources folder; returns the model and its text.
+pub fn load_resources(dir: &Path) -> Result<(Model, String), String> {
+    for name in RESOURCE_MODEL_FILES {
+        let path = dir.join(name);
+        if path.is_file() {
+            let text = std::fs::read_to_string(&path)
+                .map_err(|e| format!("cannot read {}: {e}", path.display()))?;
+            let file = format!("resources/{name}");
+            let model = if name.ends_with(".json") {
+                Model::from_json_str(&text, &file)
+            } else {
+                Model::from_toml_str(&text, &file)
+            };
+            return model.map(|m| (m, text)).map_err(|e| e.to_string());
+        }
+    }
+    Err(format!(
+        "no model file ({}) in the resources folder {}",
+        RESOURCE_MODEL_FILES.join(" or "),
+        dir.display()
+    ))
+}
+
+/// The local path of an FMI 2 `fmuResourceLocation` URI (`file:///...`, `file:/...` or
+/// `file://localhost/...`, percent-encoded, with or without a trailing slash).
+pub fn path_from_file_uri(uri: &str) -> Option<PathBuf> {
+    let rest = uri.strip_prefix("file:")?;
+    let rest = if let Some(r) = rest.strip_prefix("//") {
+        // authority: empty or localhost
+        let r = r.strip_prefix("localhost").unwrap_or(r);
+        if !r.starts_with('/') {
+            return None;
+        }
+        r
+    } else {
+        rest
+    };
+    let bytes = rest.as_bytes();
+    let mut out = Vec::with_capacity(bytes.len());
+    let mut i = 0;
+    while i < bytes.len() {
+        if bytes[i] == b'%' {
+            let hex = std::str::from_utf8(bytes.get(i + 1..i + 3)?).ok()?;
+            out.push(u8::from_str_radix(hex, 16).ok()?);
+            i += 3;
+        } else {
+            out.push(bytes[i]);
+            i += 1;
+        }
+    }
+    Some(PathBuf::from(String::from_utf8(out).ok()?))
+}
+
+/// Instance states as bits, for the allowed-state masks.
+pub(crate) mod phase {
+    /// After instantiate or reset.
+    pub const INSTANTIATED: u32 = 1;
+    /// Between enter and exit initialization mode.
+    pub const INITIALIZATION: u32 = 2;
+    /// Ready for a step (FMI 3 step mode).
+    pub const STEP_COMPLETE: u32 = 4;
+    /// A step returned Discard.
+    pub const STEP_FAILED: u32 = 8;
+    /// After terminate.
+    pub const TERMINATED: u32 = 16;
+    /// A call returned Error: only getters, reset, state restore and free remain.
+    pub const ERROR: u32 = 32;
+    /// A panic was caught: only free remains.
+    pub const FATAL: u32 = 64;
+    /// Every state but Fatal.
+    pub const ANY: u32 =
+        INSTANTIATED | INITIALIZATION | STEP_COMPLETE | STEP_FAILED | TERMINATED | ERROR;
+
+    /// Name of a state for messages.
+    pub fn name(p: u32) -> &'static str {
+        match p {
+            INSTANTIATED => "Instantiated",
+            INITIALIZATION => "InitializationMode",
+            STEP_COMPLETE => "StepComplete",
+            STEP_FAILED => "StepFailed",
+            TERMINATED => "Terminated",
+            ERROR => "Error",
+            _ => "Fatal",
+        }
+    }
+}
+
+/// The kinds of FMI calls, for the allowed-state table.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) enum Call {
+    SetDebugLogging,
+    SetupExperiment,
+    EnterInitializationMode,
+    ExitInitializationMode,
+    Terminate,
+    Reset,
+    GetValues,
+    SetValues,
+    FmuState,
+    DoStep,
+    GetStatus,
+    /// A function of the standard this FMU does not support (always an error, logged).
+    Unsupported,
+}
+
+impl Call {
+    /// The one allowed-state table.
+    pub(crate) fn allowed(self) -> u32 {
+        use phase::*;
+        match self {
+            Call::SetDebugLogging | Call::Reset | Call::FmuState | Call::Unsupported => ANY,
+            Call::SetupExperiment | Call::EnterInitializationMode => INSTANTIATED,
+            Call::ExitInitializationMode => INITIALIZATION,
+            Call::Terminate => STEP_COMPLETE | STEP_FAILED,
+            Call::GetValues => INITIALIZATION | STEP_COMPLETE | STEP_FAILED | TERMINATED | ERROR,
+            Call::SetValues => INSTANTIATED | INITIALIZATION | STEP_COMPLETE,
+            Call::DoStep => STEP_COMPLETE,
+            Call::GetStatus => STEP_COMPLETE | STEP_FAILED | TERMINATED,
+        }
+    }
+}
+
+/// The FMI 2 logger: `void logger(env, instanceName, status, category, message, ...)`.
+pub(crate) type Fmi2Logger =
+    unsafe extern "C" fn(*mut c_void, *const c_char, c_int, *const c_char, *const c_char, ...);
+/// The FMI 3 logger: `void logMessage(env, status, category, message)`.
+pub(crate) type Fmi3Logger = unsafe extern "C" fn(*mut c_void, c_int, *const c_char, *const c_char);
+
+/// The importer's logging callback and environment, copied at instantiation.
+pub(crate) enum Logger {
+    Fmi2(Option<Fmi2Logger>, *mut c_void),
+    Fmi3(Option<Fmi3Logger>, *mut c_void),
+}
+
+/// One FMU instance: the pointer the importer holds.
+pub(crate) struct Instance {
+    name: CString,
+    logger: Logger,
+    logging_on: bool,
+    pub(crate) phase: u32,
+    pub(crate) slave: Slave,
+    /// Time of the last completed internal step (FMI 2 `fmi2LastSuccessfulTime`).
+    pub(crate) last_successful_time: f64,
+}
+
+/// Turns text into a C string, replacing interior NULs.
+fn c_string(s: &str) -> CString {
+    CString::new(s.replace('\0', " ")).expect("NULs replaced")
+}
+
+impl Instance {
+    pub(crate) fn new(name: &str, logger: Logger, logging_on: bool, slave: Slave) -> Instance {
+        Instance {
+            name: c_string(name),
+            logger,
+            logging_on,
+            phase: phase::INSTANTIATED,
+            slave,
+            last_successful_time: 0.0,
+        }
+    }
+
+    /// Sends a message to the importer's logger (statuses Warning and worse always; OK only
+    /// when debug logging is on).
+    pub(crate) fn log(&self, status: Status, message: &str) {
+        if status == Status::Ok && !self.logging_on {
+            return;
+        }
+        send_log(&self.logger, &self.name, status, message);
+    }
+
+    pub(crate) fn set_logging(&mut self, on: bool) {
+        self.logging_on = on;
+    }
+}
+
+/// Calls the importer's logger with a category derived from the status.
+pub(crate) fn send_log(logger: &Logger, name: &CString, status: Status, message: &str) {
+    let category = c_string(match status {
+        Status::Ok => "logAll",
+        Status::Warning => "logStatusWarning",
+        Status::Discard => "logStatusDiscard",
+        Status::Error => "logStatusError",
+        Status::Fatal => "logStatusFatal",
+    });
+    match *logger {
+        Logger::Fmi2(Some(cb), env) => {
+            // The message goes through printf-style formatting: escape '%'.
+            let msg = c_string(&message.replace('%', "%%"));
+            // SAFETY: `cb` is the importer's fmi2CallbackLogger; every pointer argument is a
+            // NUL-terminated string alive for the call, no variadic arguments are passed and the
+            // message contains no conversion specifier.
+            unsafe {
+                cb(
+                    env,
+                    name.as_ptr(),
+                    status as c_int,
+                    category.as_ptr(),
+                    msg.as_ptr(),
+                )
+            }
+        }
+        Logger::Fmi3(Some(cb), env) => {
+            let msg = c_string(message);
+            // SAFETY: `cb` is the importer's fmi3LogMessageCallback; the strings are
+            // NUL-terminated and alive for the call.
+            unsafe { cb(env, status as c_int, category.as_ptr(), msg.as_ptr()) }
+        }
+        _ => {}
+    }
+}
+
+/// Logs an instantiation failure (before an instance exists).
+pub(crate) fn log_without_instance(logger: &Logger, name: &str, message: &str) {
+    send_log(logger, &c_string(name), Status::Error, message);
+}
+
+/// Text of a caught panic.
+fn panic_message(p: &(dyn std::any::Any + Send)) -> String {
+    if let Some(s) = p.downcast_ref::<&str>() {
+        (*s).to_string()
+    } else if let Some(s) = p.downcast_ref::<String>() {
+        s.clone()
+    } else {
+        "unknown panic".to_string()
+    }
+}
+
+/// The guard at the top of every exported function that takes an instance: null check, state
+/// check against [`Call::allowed`], `catch_unwind` (a panic becomes Fatal plus a log message),
+/// the error-to-status mapping, logging and state escalation.
+///
+/// # Safety
+/// `ptr` must be null or a pointer returned by this library's instantiate function and not
+/// yet freed, and not used concurrently from another thread (the FMI rules).
+pub(crate) unsafe fn guard(
+    ptr: *mut c_void,
+    call: Call,
+    function: &'static str,
+    body: impl FnOnce(&mut Instance) -> Result<Status, SlaveError>,
+) -> Status {
+    if ptr.is_null() {
+        return Status::Error;
+    }
+    // SAFETY: by the function's contract `ptr` is a live `Box<Instance>` owned by the importer,
+    // used by one thread at a time.
+    let inst = unsafe { &mut *(ptr as *mut Instance) };
+    if inst.phase & call.allowed() == 0 {
+        let msg = format!(
+            "{function}: illegal call sequence: the instance is in state {}",
+            phase::name(inst.phase)
+        );
+        inst.log(Status::Error, &msg);
+        return Status::Error;
+    }
+    let result = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| body(&mut *inst)));
+    match result {
+        Ok(Ok(status)) => status,
+        Ok(Err(e)) => {
+            let status = e.status();
+            inst.log(status, &format!("{function}: {e}"));
+            match status {
+                Status::Discard if call == Call::DoStep => inst.phase = phase::STEP_FAILED,
+                Status::Error | Status::Fatal => inst.phase = phase::ERROR,
+                _ => {}
+            }
+            status
+        }
+        Err(p) => {
+            inst.phase = phase::FATAL;
+            let msg = format!("{function}: internal error (panic): {}", panic_message(&*p));
+            inst.log(Status::Fatal, &msg);
+            Status::Fatal
+        }
+    }
+}
+
+/// Reads a C array of `n` elements; `None` when it is null with `n > 0`.
+///
+/// # Safety
+/// A non-null `ptr` must point to `n` valid elements.
+pub(crate) unsafe fn slice<'a, T>(ptr: *const T, n: usize) -> Option<&'a [T]> {
+    if n == 0 {
+        return Some(&[]);
+    }
+    if ptr.is_null() {
+        return None;
+    }
+    // SAFETY: non-null and `n` elements by the contract.
+    Some(unsafe { std::slice::from_raw_parts(ptr, n) })
+}
+
+/// Mutable counterpart of [`slice`].
+///
+/// # Safety
+/// A non-null `ptr` must point to `n` valid, writable elements not aliased elsewhere.
+pub(crate) unsafe fn slice_mut<'a, T>(ptr: *mut T, n: usize) -> Option<&'a mut [T]> {
+    if n == 0 {
+        return Some(&mut []);
+    }
+    if ptr.is_null() {
+        return None;
+    }
+    // SAFETY: non-null, `n` writable elements by the contract.
+    Some(unsafe { std::slice::from_raw_parts_mut(ptr, n) })
+}
+
+/// The error for a null array argument.
+pub(crate) fn null_argument(name: &'static str) -> SlaveError {
+    SlaveError::NullArgument(name)
+}
+
+/// A boxed FMU state handed to the importer; the magic detects foreign pointers.
+pub(crate) struct FmuStateBox {
+    magic: u64,
+    pub(crate) state: slave::SlaveState,
+}
+
+const FMU_STATE_MAGIC: u64 = 0x444c_464d_5553_5441;
+
+impl FmuStateBox {
+    pub(crate) fn into_raw(state: slave::SlaveState) -> *mut c_void {
+        Box::into_raw(Box::new(FmuStateBox {
+            magic: FMU_STATE_MAGIC,
+            state,
+        })) as *mut c_void
+    }
+
+    /// # Safety
+    /// `ptr` must be null or a pointer from [`FmuStateBox::into_raw`] not yet freed.
+    pub(crate) unsafe fn get<'a>(ptr: *mut c_void) -> Result<&'a mut FmuStateBox, SlaveError> {
+        if ptr.is_null() {
+            return Err(null_argument("FMUstate"));
+        }
+        // SAFETY: by the contract, a live box from `into_raw`.
+        let b = unsafe { &mut *(ptr as *mut FmuStateBox) };
+        if b.magic != FMU_STATE_MAGIC {
+            return Err(SlaveError::BadState("not an FMU state of this FMU".into()));
+        }
+        Ok(b)
+    }
+
+    /// # Safety
+    /// As [`FmuStateBox::get`]; the pointer must not be used afterwards.
+    pub(crate) unsafe fn free(ptr: *mut c_void) -> Result<(), SlaveError> {
+        // SAFETY: checked by `get` under the same contract.
+        unsafe { Self::get(ptr)? };
+        // SAFETY: a live box from `into_raw`, ownership returns here exactly once.
+        drop(unsafe { Box::from_raw(ptr as *mut FmuStateBox) });
+        Ok(())
+    }
+}
+
+/// Converts a C string, `None` for null or non-UTF-8.
+///
+/// # Safety
+/// A non-null `ptr` must be NUL-terminated.
+pub(crate) unsafe fn c_str<'a>(ptr: *const c_char) -> Option<&'a str> {
+    if ptr.is_null() {
+        return None;
+    }
+    // SAFETY: NUL-terminated by the contract.
+    unsafe { std::ffi::CStr::from_ptr(ptr) }.to_str().ok()
+}
+
+/// Builds a slave from a resources folder and checks the token; the error names the cause.
+pub(crate) fn instantiate_slave(resources: &Path, token: Option<&str>) -> Result<Slave, String> {
+    let (model, text) = load_resources(resources)?;
+    let slave = Slave::new(model);
+    let expected = instantiation_token(&text, slave.table());
+    match token {
+        Some(t) if t == expected => Ok(slave),
+        Some(t) => Err(format!(
+            "instantiation token/GUID {t} does not match the resources ({expected})"
+        )),
+        None => Err("the instantiation token/GUID is null".into()),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn file_uris_decode() {
+        assert_eq!(
+            path_from_file_uri("file:///tmp/a%20b/resources/"),
+            Some(PathBuf::from("/tmp/a b/resources/"))
+        );
+        assert_eq!(
+            path_from_file_uri("file:/tmp/x"),
+            Some(PathBuf::from("/tmp/x"))
+        );
+        assert_eq!(
+            path_from_file_uri("file://localhost/tmp/x"),
+            Some(PathBuf::from("/tmp/x"))
+        );
+        assert_eq!(path_from_file_uri("http://x/y"), None);
+        assert_eq!(path_from_file_uri("file:///tmp/%zz"), None);
+    }
+
+    #[test]
+    fn every_state_but_fatal_allows_reset() {
+        assert_eq!(Call::Reset.allowed() & phase::FATAL, 0);
+        assert_eq!(Call::DoStep.allowed(), phase::STEP_COMPLETE);
+    }
+}

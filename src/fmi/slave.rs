@@ -1,0 +1,612 @@
+//! The version-neutral co-simulation slave: parameters, initialization, stepping, values by
+//! value reference and the FMU state. No `unsafe`, no FMI types: the `fmi2`/`fmi3` layers map
+//! its [`SlaveError`]s to a status through [`SlaveError::status`].
+//!
+//! Communication steps: `do_step(t, h)` requires `t` to equal the slave's time (within 1e-9
+//! relative to `max(|t|, step)`) and `h` to be a positive multiple of the internal step
+//! `solver.step` within 1e-9 relative; it then takes `round(h / step)` internal steps with the
+//! input torque held. A step that is not such a multiple is refused with an error naming both
+//! sizes (the transient engine has one fixed step, so a shortened last sub-step is not offered).
+#![forbid(unsafe_code)]
+
+use super::variables::{Binding, Causality, Param, VarType, VariableTable, apply_parameters};
+use crate::model::Model;
+use crate::transient::{Simulator, SimulatorState, SolverOptions, TransientError};
+
+/// FMI status of a failed call.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord)]
+pub enum Status {
+    /// Success.
+    Ok = 0,
+    /// Success with a remark.
+    Warning = 1,
+    /// The step could not be completed; the instance is usable.
+    Discard = 2,
+    /// The call failed; the instance must be reset or restored.
+    Error = 3,
+    /// The instance is unusable.
+    Fatal = 4,
+}
+
+/// Everything that can go wrong inside the slave.
+#[derive(Debug, thiserror::Error)]
+pub enum SlaveError {
+    /// A value reference the FMU does not have.
+    #[error("unknown value reference {0}")]
+    UnknownValueReference(u32),
+    /// A variable accessed with the wrong type.
+    #[error("variable '{name}' (value reference {vr}) is not of type {expected}")]
+    WrongType {
+        /// Variable name.
+        name: String,
+        /// Value reference.
+        vr: u32,
+        /// The type of the accessor.
+        expected: &'static str,
+    },
+    /// A variable that cannot be set now.
+    #[error("variable '{name}' (value reference {vr}) cannot be set {when}")]
+    NotSettable {
+        /// Variable name.
+        name: String,
+        /// Value reference.
+        vr: u32,
+        /// Why: "(it is an output)", "after initialization (variability fixed)".
+        when: &'static str,
+    },
+    /// NaN or infinite value.
+    #[error("variable '{name}': value {value} is not a finite number")]
+    NotFinite {
+        /// Variable name.
+        name: String,
+        /// The value given.
+        value: f64,
+    },
+    /// A solver parameter outside its range.
+    #[error("parameter '{name}' = {value}: {reason}")]
+    BadParameter {
+        /// Parameter name.
+        name: String,
+        /// The value given.
+        value: f64,
+        /// The allowed range.
+        reason: &'static str,
+    },
+    /// The model with the start values is invalid.
+    #[error("invalid parameter values (changed from the model file: {changed}): {source}")]
+    InvalidModel {
+        /// The parameters whose values differ from the model file.
+        changed: String,
+        /// Validation error naming element and field.
+        source: crate::model::ModelError,
+    },
+    /// The transient engine refused the model or failed.
+    #[error("transient engine: {0}")]
+    Engine(#[from] TransientError),
+    /// The communication point is not the slave's time.
+    #[error("expected currentCommunicationPoint = {expected:.16} but was {actual:.16}")]
+    TimeMismatch {
+        /// The slave's time.
+        expected: f64,
+        /// The importer's communication point.
+        actual: f64,
+    },
+    /// A communication step that is not positive or not a multiple of the internal step.
+    #[error("communicationStepSize = {step:e}: {reason} (solver.step = {internal:e})")]
+    BadStep {
+        /// Step requested.
+        step: f64,
+        /// The internal step.
+        internal: f64,
+        /// What is wrong.
+        reason: &'static str,
+    },
+    /// A step failed part way; the slave stays at the last completed internal step.
+    #[error("step failed at t = {time}: {source}")]
+    StepFailed {
+        /// Time of the last completed internal step.
+        time: f64,
+        /// The engine error.
+        source: TransientError,
+    },
+    /// A null pointer where an array or handle is required.
+    #[error("argument '{0}' is a null pointer")]
+    NullArgument(&'static str),
+    /// A function of the standard this FMU does not implement.
+    #[error("not supported by this FMU ({0})")]
+    Unsupported(&'static str),
+    /// Array lengths that disagree.
+    #[error("{0}")]
+    BadArgument(String),
+    /// A serialized state that is not ours or is damaged.
+    #[error("serialized FMU state rejected: {0}")]
+    BadState(String),
+}
+
+impl SlaveError {
+    /// The one mapping from core errors to an FMI status (the same numbers in FMI 2 and 3).
+    pub fn status(&self) -> Status {
+        match self {
+            SlaveError::StepFailed { .. } => Status::Discard,
+            _ => Status::Error,
+        }
+    }
+}
+
+/// A captured FMU state: everything needed to continue bit-exactly.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SlaveState {
+    params: Vec<f64>,
+    input: f64,
+    start_time: f64,
+    steps: u64,
+    engine: Option<SimulatorState>,
+}
+
+const STATE_MAGIC: &[u8; 8] = b"DLFMUST\0";
+const STATE_VERSION: u32 = 1;
+
+/// FNV-1a 64-bit hash: the checksum of serialized states and the basis of the token.
+pub fn fnv1a64(data: &[u8], seed: u64) -> u64 {
+    data.iter().fold(seed, |h, &b| {
+        (h ^ b as u64).wrapping_mul(0x0000_0100_0000_01b3)
+    })
+}
+
+impl SlaveState {
+    /// Versioned byte form: magic, version, fields, engine state, FNV-1a checksum.
+    pub fn to_bytes(&self) -> Vec<u8> {
+        let mut b = Vec::new();
+        b.extend_from_slice(STATE_MAGIC);
+        b.extend_from_slice(&STATE_VERSION.to_le_bytes());
+        b.extend_from_slice(&(self.params.len() as u64).to_le_bytes());
+        for p in &self.params {
+            b.extend_from_slice(&p.to_le_bytes());
+        }
+        b.extend_from_slice(&self.input.to_le_bytes());
+        b.extend_from_slice(&self.start_time.to_le_bytes());
+        b.extend_from_slice(&self.steps.to_le_bytes());
+        match &self.engine {
+            Some(e) => {
+                let bytes = e.to_bytes();
+                b.push(1);
+                b.extend_from_slice(&(bytes.len() as u64).to_le_bytes());
+                b.extend_from_slice(&bytes);
+            }
+            None => b.push(0),
+        }
+        let sum = fnv1a64(&b, 0xcbf2_9ce4_8422_2325);
+        b.extend_from_slice(&sum.to_le_bytes());
+        b
+    }
+
+    /// Reads [`SlaveState::to_bytes`] output, rejecting anything damaged or foreign.
+    pub fn from_bytes(b: &[u8]) -> Result<SlaveState, SlaveError> {
+        let bad = |m: &str| SlaveError::BadState(m.to_string());
+        if b.len() < STATE_MAGIC.len() + 12 || &b[..8] != STATE_MAGIC {
+            return Err(bad("not a Driveline FMU state (magic bytes differ)"));
+        }
+        let (body, sum) = b.split_at(b.len() - 8);
+        let expected = u64::from_le_bytes(sum.try_into().expect("8 bytes"));
+        if fnv1a64(body, 0xcbf2_9ce4_8422_2325) != expected {
+            return Err(bad("checksum mismatch (corrupted buffer)"));
+        }
+        let mut r = Reader { b: body, at: 8 };
+        let version = u32::from_le_bytes(r.take(4)?.try_into().expect("4 bytes"));
+        if version != STATE_VERSION {
+            return Err(SlaveError::BadState(format!(
+                "format version {version}, this FMU reads version {STATE_VERSION}"
+            )));
+        }
+        let n = r.u64()? as usize;
+        if n > body.len() / 8 {
+            return Err(bad("parameter count exceeds the buffer"));
+        }
+        let params = (0..n).map(|_| r.f64()).collect::<Result<Vec<_>, _>>()?;
+        let input = r.f64()?;
+        let start_time = r.f64()?;
+        let steps = r.u64()?;
+        let engine = match r.take(1)?[0] {
+            0 => None,
+            1 => {
+                let len = r.u64()? as usize;
+                let bytes = r.take(len)?;
+                Some(SimulatorState::from_bytes(bytes)?)
+            }
+            _ => return Err(bad("bad engine-state flag")),
+        };
+        if r.at != body.len() {
+            return Err(bad("trailing bytes"));
+        }
+        Ok(SlaveState {
+            params,
+            input,
+            start_time,
+            steps,
+            engine,
+        })
+    }
+}
+
+struct Reader<'a> {
+    b: &'a [u8],
+    at: usize,
+}
+
+impl Reader<'_> {
+    fn take(&mut self, n: usize) -> Result<&[u8], SlaveError> {
+        let end = self.at.checked_add(n).filter(|&e| e <= self.b.len());
+        let end = end.ok_or_else(|| SlaveError::BadState("truncated buffer".into()))?;
+        let s = &self.b[self.at..end];
+        self.at = end;
+        Ok(s)
+    }
+    fn u64(&mut self) -> Result<u64, SlaveError> {
+        Ok(u64::from_le_bytes(
+            self.take(8)?.try_into().expect("8 bytes"),
+        ))
+    }
+    fn f64(&mut self) -> Result<f64, SlaveError> {
+        Ok(f64::from_le_bytes(
+            self.take(8)?.try_into().expect("8 bytes"),
+        ))
+    }
+}
+
+/// Default engine speed at the start, rpm (the `initial_rpm` start value).
+pub const DEFAULT_INITIAL_RPM: f64 = 1000.0;
+
+/// One co-simulation instance over the transient engine.
+pub struct Slave {
+    model: Model,
+    table: VariableTable,
+    /// Current value of every variable (parameters as set, input as set; outputs unused).
+    values: Vec<f64>,
+    start_time: f64,
+    steps: u64,
+    engine: Option<Simulator>,
+    /// Parameters changed since the engine was built.
+    dirty: bool,
+    initialized: bool,
+}
+
+impl Slave {
+    /// A new instance of `model` with the default solver options and start values.
+    pub fn new(model: Model) -> Slave {
+        let table = VariableTable::new(&model, &SolverOptions::default(), DEFAULT_INITIAL_RPM);
+        let values = table
+            .variables
+            .iter()
+            .map(|v| v.start.unwrap_or(0.0))
+            .collect();
+        Slave {
+            model,
+            table,
+            values,
+            start_time: 0.0,
+            steps: 0,
+            engine: None,
+            dirty: true,
+            initialized: false,
+        }
+    }
+
+    /// The variable table (value references).
+    pub fn table(&self) -> &VariableTable {
+        &self.table
+    }
+
+    /// Back to the start values, not initialized (`fmi2Reset`).
+    pub fn reset(&mut self) {
+        *self = Slave::new(self.model.clone());
+    }
+
+    /// Sets the start time (`setupExperiment` / `enterInitializationMode`).
+    pub fn set_start_time(&mut self, t: f64) -> Result<(), SlaveError> {
+        if !t.is_finite() {
+            return Err(SlaveError::NotFinite {
+                name: "startTime".into(),
+                value: t,
+            });
+        }
+        self.start_time = t;
+        Ok(())
+    }
+
+    /// The communication time.
+    pub fn time(&self) -> f64 {
+        self.start_time + self.steps as f64 * self.step()
+    }
+
+    fn param_value(&self, p: &Param) -> f64 {
+        let vr = self
+            .table
+            .variables
+            .iter()
+            .position(|v| v.binding == Binding::Param(p.clone()))
+            .expect("solver parameters are in every table");
+        self.values[vr]
+    }
+
+    fn step(&self) -> f64 {
+        self.param_value(&Param::Step)
+    }
+
+    fn options(&self) -> SolverOptions {
+        SolverOptions {
+            step: self.step(),
+            modes: Some(self.param_value(&Param::Modes) as usize),
+            modal_damping: self.param_value(&Param::ModalDamping),
+            ..SolverOptions::default()
+        }
+    }
+
+    /// Builds (or rebuilds after parameter changes) and initializes the engine.
+    fn ensure_engine(&mut self) -> Result<&mut Simulator, SlaveError> {
+        if self.dirty || self.engine.is_none() {
+            let physical: Vec<(&Param, f64)> = self
+                .table
+                .variables
+                .iter()
+                .zip(&self.values)
+                .filter_map(|(v, &x)| match &v.binding {
+                    Binding::Param(p) => Some((p, x)),
+                    _ => None,
+                })
+                .collect();
+            let model = apply_parameters(&self.model, &physical).map_err(|source| {
+                let changed = self
+                    .table
+                    .variables
+                    .iter()
+                    .zip(&self.values)
+                    .filter(|(v, x)| v.causality == Causality::Parameter && v.start != Some(**x))
+                    .map(|(v, x)| format!("{} = {x}", v.name))
+                    .collect::<Vec<_>>()
+                    .join(", ");
+                SlaveError::InvalidModel { changed, source }
+            })?;
+            let mut sim = Simulator::new(&model, self.options())?;
+            sim.initialize(self.param_value(&Param::InitialRpm), self.values[1])?;
+            self.engine = Some(sim);
+            self.dirty = false;
+            self.steps = 0;
+        }
+        Ok(self.engine.as_mut().expect("just built"))
+    }
+
+    /// Leaves initialization mode: applies the parameters, builds and initializes the engine.
+    pub fn exit_initialization(&mut self) -> Result<(), SlaveError> {
+        self.ensure_engine()?;
+        self.initialized = true;
+        Ok(())
+    }
+
+    fn variable(&self, vr: u32, ty: VarType) -> Result<&super::variables::Variable, SlaveError> {
+        let v = self
+            .table
+            .get(vr)
+            .ok_or(SlaveError::UnknownValueReference(vr))?;
+        if v.var_type != ty {
+            return Err(SlaveError::WrongType {
+                name: v.name.clone(),
+                vr,
+                expected: match ty {
+                    VarType::Real => "Real/Float64",
+                    VarType::Integer => "Integer/Int32",
+                },
+            });
+        }
+        Ok(v)
+    }
+
+    /// Reads variables of type `ty` into `out` (one per value reference).
+    pub fn get(&mut self, vrs: &[u32], out: &mut [f64], ty: VarType) -> Result<(), SlaveError> {
+        for (&vr, o) in vrs.iter().zip(out.iter_mut()) {
+            let binding = self.variable(vr, ty)?.binding.clone();
+            *o = match binding {
+                Binding::Time => self.time(),
+                Binding::EngineTorque | Binding::Param(_) => self.values[vr as usize],
+                Binding::Speed(n) | Binding::Velocity(n) => self.ensure_engine()?.speed(n),
+                Binding::Angle(n) => self.ensure_engine()?.angle(n),
+                Binding::Torque(e) => self.ensure_engine()?.element_output(e),
+            };
+        }
+        Ok(())
+    }
+
+    /// The error for accessing value references through a type this FMU has no variables of
+    /// (Ok when `vrs` is empty).
+    pub fn no_variables_of_type(
+        &self,
+        vrs: &[u32],
+        type_name: &'static str,
+    ) -> Result<(), SlaveError> {
+        match vrs.first() {
+            None => Ok(()),
+            Some(&vr) => Err(match self.table.get(vr) {
+                Some(v) => SlaveError::WrongType {
+                    name: v.name.clone(),
+                    vr,
+                    expected: type_name,
+                },
+                None => SlaveError::UnknownValueReference(vr),
+            }),
+        }
+    }
+
+    /// Sets variables of type `ty` (inputs any time, parameters before initialization only).
+    /// Nothing is changed when any value is refused.
+    pub fn set(&mut self, vrs: &[u32], values: &[f64], ty: VarType) -> Result<(), SlaveError> {
+        for (&vr, &x) in vrs.iter().zip(values) {
+            let v = self.variable(vr, ty)?;
+            match v.causality {
+                Causality::Input => {}
+                Causality::Parameter if !self.initialized => {}
+                Causality::Parameter => {
+                    return Err(SlaveError::NotSettable {
+                        name: v.name.clone(),
+                        vr,
+                        when: "after initialization (variability fixed)",
+                    });
+                }
+                Causality::Output | Causality::Independent => {
+                    return Err(SlaveError::NotSettable {
+                        name: v.name.clone(),
+                        vr,
+                        when: "(it is computed by the FMU)",
+                    });
+                }
+            }
+            if !x.is_finite() {
+                return Err(SlaveError::NotFinite {
+                    name: v.name.clone(),
+                    value: x,
+                });
+            }
+            let range = match &v.binding {
+                Binding::Param(Param::Step) if x <= 0.0 => Some("must be positive"),
+                Binding::Param(Param::Modes) if x < 1.0 => Some("must be at least 1"),
+                Binding::Param(Param::ModalDamping) if !(0.0..1.0).contains(&x) => {
+                    Some("must be in [0, 1)")
+                }
+                _ => None,
+            };
+            if let Some(reason) = range {
+                return Err(SlaveError::BadParameter {
+                    name: v.name.clone(),
+                    value: x,
+                    reason,
+                });
+            }
+        }
+        for (&vr, &x) in vrs.iter().zip(values) {
+            if self.table.variables[vr as usize].causality == Causality::Parameter
+                && self.values[vr as usize] != x
+            {
+                self.dirty = true;
+            }
+            self.values[vr as usize] = x;
+        }
+        Ok(())
+    }
+
+    /// Advances from `t` by `h` (see the module documentation for the step rules).
+    pub fn do_step(&mut self, t: f64, h: f64) -> Result<(), SlaveError> {
+        let now = self.time();
+        let internal = self.step();
+        if !t.is_finite() || (t - now).abs() > 1e-9 * now.abs().max(internal) {
+            return Err(SlaveError::TimeMismatch {
+                expected: now,
+                actual: t,
+            });
+        }
+        if !h.is_finite() || h <= 0.0 {
+            return Err(SlaveError::BadStep {
+                step: h,
+                internal,
+                reason: "must be positive and finite",
+            });
+        }
+        let ratio = h / internal;
+        let n = ratio.round();
+        if n < 1.0 || (ratio - n).abs() > 1e-9 * ratio {
+            return Err(SlaveError::BadStep {
+                step: h,
+                internal,
+                reason: "must be a multiple of the internal step within 1e-9 relative",
+            });
+        }
+        let torque = self.values[1];
+        let engine = self
+            .engine
+            .as_mut()
+            .expect("initialized slaves have an engine");
+        for _ in 0..n as u64 {
+            if let Err(source) = engine.step(torque) {
+                let time = self.start_time + self.steps as f64 * internal;
+                return Err(SlaveError::StepFailed { time, source });
+            }
+            self.steps += 1;
+        }
+        Ok(())
+    }
+
+    /// Captures the state.
+    pub fn snapshot(&self) -> SlaveState {
+        SlaveState {
+            params: self.values.clone(),
+            input: self.values[1],
+            start_time: self.start_time,
+            steps: self.steps,
+            engine: if self.dirty {
+                None
+            } else {
+                self.engine.as_ref().map(|e| e.snapshot())
+            },
+        }
+    }
+
+    /// Restores a captured state (rebuilding the engine when its parameters differ).
+    pub fn restore(&mut self, s: &SlaveState) -> Result<(), SlaveError> {
+        if s.params.len() != self.values.len() {
+            return Err(SlaveError::BadState(format!(
+                "the state has {} variables, this FMU {}",
+                s.params.len(),
+                self.values.len()
+            )));
+        }
+        let params_differ = self.table.variables.iter().enumerate().any(|(i, v)| {
+            v.causality == Causality::Parameter && s.params[i].to_bits() != self.values[i].to_bits()
+        });
+        self.values.clone_from(&s.params);
+        if params_differ {
+            self.dirty = true;
+        }
+        self.values[1] = s.input;
+        self.start_time = s.start_time;
+        match &s.engine {
+            Some(e) => {
+                self.ensure_engine()?.restore(e)?;
+                self.steps = s.steps;
+                self.initialized = true;
+            }
+            None => {
+                self.engine = None;
+                self.dirty = true;
+                self.steps = s.steps;
+                self.initialized = false;
+            }
+        }
+        Ok(())
+    }
+
+    /// True after initialization (an engine state exists).
+    pub fn is_initialized(&self) -> bool {
+        self.initialized
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn state_bytes_round_trip_and_reject_corruption() {
+        let s = SlaveState {
+            params: vec![1.0, 2.5],
+            input: 3.0,
+            start_time: 0.0,
+            steps: 7,
+            engine: None,
+        };
+        let b = s.to_bytes();
+        assert_eq!(SlaveState::from_bytes(&b).unwrap(), s);
+        for i in [0, 9, b.len() / 2, b.len() - 1] {
+            let mut c = b.clone();
+            c[i] ^= 0x40;
+            assert!(SlaveState::from_bytes(&c).is_err(), "flip at {i} accepted");
+        }
+        assert!(SlaveState::from_bytes(&b[..b.len() - 3]).is_err());
+    }
+}

@@ -1,0 +1,690 @@
+//! The one table of FMU variables: it gives the value references the runtime answers to and
+//! everything `fmu-build` writes into `modelDescription.xml` (names, causality, variability,
+//! units, start values). Value references are the positions in [`VariableTable::variables`].
+#![forbid(unsafe_code)]
+
+use crate::model::{Element, Load, Model, ModelError, NodeKind};
+use crate::transient::SolverOptions;
+
+/// FMI causality of a variable.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Causality {
+    /// The independent variable `time`.
+    Independent,
+    /// Set by the importer before initialization, fixed afterwards.
+    Parameter,
+    /// Set by the importer at every communication point.
+    Input,
+    /// Computed by the FMU.
+    Output,
+}
+
+impl Causality {
+    /// The attribute value in modelDescription.xml.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Causality::Independent => "independent",
+            Causality::Parameter => "parameter",
+            Causality::Input => "input",
+            Causality::Output => "output",
+        }
+    }
+}
+
+/// FMI variability of a variable.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Variability {
+    /// Fixed after initialization (every parameter: changing one needs a new assembly and modal
+    /// basis, which the engine builds only at `exitInitializationMode`).
+    Fixed,
+    /// Changes continuously (inputs, outputs, time).
+    Continuous,
+}
+
+impl Variability {
+    /// The attribute value in modelDescription.xml.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Variability::Fixed => "fixed",
+            Variability::Continuous => "continuous",
+        }
+    }
+}
+
+/// Data type of a variable (FMI 2 `Real`/`Integer`, FMI 3 `Float64`/`Int32`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum VarType {
+    /// 64-bit float.
+    Real,
+    /// 32-bit signed integer.
+    Integer,
+}
+
+/// What a parameter sets.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Param {
+    /// Own inertia (rotation) or mass (translation) of a model node.
+    NodeMass(usize),
+    /// A numeric field of a model element, addressed by its path in the model file
+    /// (`stiffness`, `drive[1].hysteresis`, `radii[2]`; indices 1-based as in the name).
+    ElementField {
+        /// Element index.
+        element: usize,
+        /// Path segments: field names and 0-based array indices.
+        path: Vec<PathPart>,
+    },
+    /// A numeric field of a road load.
+    LoadField {
+        /// Load index.
+        load: usize,
+        /// Field name.
+        field: String,
+    },
+    /// `solver.modal_damping`: damping ratio of every elastic mode.
+    ModalDamping,
+    /// `solver.modes`: number of retained modes.
+    Modes,
+    /// `solver.step`: internal integration step, s.
+    Step,
+    /// `initial_rpm`: engine speed at the start, rpm.
+    InitialRpm,
+}
+
+/// One segment of a field path inside an element table.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub enum PathPart {
+    /// A table key.
+    Key(String),
+    /// An array index, 0-based.
+    Index(usize),
+}
+
+/// What a variable is bound to.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Binding {
+    /// Communication time, s.
+    Time,
+    /// Engine torque input, N·m.
+    EngineTorque,
+    /// Speed of a rotation node (full coordinate = node index), rad/s.
+    Speed(usize),
+    /// Velocity of a translation node, m/s.
+    Velocity(usize),
+    /// Angle of the input node, rad.
+    Angle(usize),
+    /// Torque (force for translational elements) of an element.
+    Torque(usize),
+    /// A parameter.
+    Param(Param),
+}
+
+/// One FMU variable.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Variable {
+    /// Structured name, e.g. `clutch.drive[1].stiffness`.
+    pub name: String,
+    /// Value reference.
+    pub value_reference: u32,
+    /// Causality.
+    pub causality: Causality,
+    /// Variability.
+    pub variability: Variability,
+    /// Data type.
+    pub var_type: VarType,
+    /// Unit name (a key of [`UNITS`]), empty for none.
+    pub unit: &'static str,
+    /// Start value (parameters and inputs), in the unit.
+    pub start: Option<f64>,
+    /// Description.
+    pub description: String,
+    /// What it reads or writes.
+    pub binding: Binding,
+}
+
+/// A unit of the UnitDefinitions: name, SI base-unit exponents (kg, m, s, rad), and an optional
+/// display unit `(name, factor)` with display value = factor · value.
+pub struct UnitDef {
+    /// Unit name.
+    pub name: &'static str,
+    /// Exponents of kg, m, s, rad.
+    pub base: [i32; 4],
+    /// Factor of the base unit (value in SI = factor · value in this unit).
+    pub factor: f64,
+    /// Display unit and its factor.
+    pub display: Option<(&'static str, f64)>,
+}
+
+/// Every unit a variable may use.
+pub const UNITS: &[UnitDef] = &[
+    UnitDef {
+        name: "s",
+        base: [0, 0, 1, 0],
+        factor: 1.0,
+        display: None,
+    },
+    UnitDef {
+        name: "N.m",
+        base: [1, 2, -2, 0],
+        factor: 1.0,
+        display: None,
+    },
+    UnitDef {
+        name: "N",
+        base: [1, 1, -2, 0],
+        factor: 1.0,
+        display: None,
+    },
+    UnitDef {
+        name: "rad/s",
+        base: [0, 0, -1, 1],
+        factor: 1.0,
+        display: Some(("rpm", 30.0 / std::f64::consts::PI)),
+    },
+    UnitDef {
+        name: "m/s",
+        base: [0, 1, -1, 0],
+        factor: 1.0,
+        display: Some(("km/h", 3.6)),
+    },
+    UnitDef {
+        name: "rad",
+        base: [0, 0, 0, 1],
+        factor: 1.0,
+        display: Some(("deg", 180.0 / std::f64::consts::PI)),
+    },
+    UnitDef {
+        name: "rpm",
+        base: [0, 0, -1, 1],
+        factor: std::f64::consts::PI / 30.0,
+        display: None,
+    },
+    UnitDef {
+        name: "m",
+        base: [0, 1, 0, 0],
+        factor: 1.0,
+        display: None,
+    },
+    UnitDef {
+        name: "kg",
+        base: [1, 0, 0, 0],
+        factor: 1.0,
+        display: None,
+    },
+    UnitDef {
+        name: "kg.m2",
+        base: [1, 2, 0, 0],
+        factor: 1.0,
+        display: None,
+    },
+    UnitDef {
+        name: "N.m/rad",
+        base: [1, 2, -2, -1],
+        factor: 1.0,
+        display: None,
+    },
+    UnitDef {
+        name: "N.m.s/rad",
+        base: [1, 2, -1, -1],
+        factor: 1.0,
+        display: None,
+    },
+    UnitDef {
+        name: "N/m",
+        base: [1, 0, -2, 0],
+        factor: 1.0,
+        display: None,
+    },
+    UnitDef {
+        name: "N.s/m",
+        base: [1, 0, -1, 0],
+        factor: 1.0,
+        display: None,
+    },
+    UnitDef {
+        name: "N.s2/m2",
+        base: [1, -1, 0, 0],
+        factor: 1.0,
+        display: None,
+    },
+    UnitDef {
+        name: "s/rad",
+        base: [0, 0, 1, -1],
+        factor: 1.0,
+        display: None,
+    },
+    UnitDef {
+        name: "s/m",
+        base: [0, -1, 1, 0],
+        factor: 1.0,
+        display: None,
+    },
+    UnitDef {
+        name: "Pa",
+        base: [1, -1, -2, 0],
+        factor: 1.0,
+        display: None,
+    },
+    UnitDef {
+        name: "kg/m3",
+        base: [1, -3, 0, 0],
+        factor: 1.0,
+        display: None,
+    },
+];
+
+/// The variables of one model, in value-reference order.
+#[derive(Debug, Clone, PartialEq)]
+pub struct VariableTable {
+    /// All variables; `variables[vr].value_reference == vr`.
+    pub variables: Vec<Variable>,
+}
+
+/// Unit of an element field, by element type and field name.
+fn field_unit(element: &Element, field: &str) -> &'static str {
+    let translational = matches!(
+        element,
+        Element::GearMesh(_) | Element::Tyre(_) | Element::TranslationalSpring(_)
+    );
+    match field {
+        "stiffness" if translational => "N/m",
+        "stiffness" => "N.m/rad",
+        "damping" if translational => "N.s/m",
+        "damping" | "viscous" => "N.m.s/rad",
+        "backlash" | "length" | "diameter" | "inner_diameter" | "radius" | "radii" => "m",
+        "until" => "rad",
+        "inertia" => "kg.m2",
+        "hysteresis" | "preload_drive" | "preload_coast" | "constant" => "N.m",
+        "smoothing" => "s/rad",
+        "shear_modulus" => "Pa",
+        "density" => "kg/m3",
+        _ => "",
+    }
+}
+
+/// Every numeric leaf of a serialized element, with its path (integers such as `segments` are
+/// structural and excluded).
+fn numeric_leaves(value: &toml::Value, path: &mut Vec<PathPart>, out: &mut Vec<Vec<PathPart>>) {
+    match value {
+        toml::Value::Float(_) => out.push(path.clone()),
+        toml::Value::Table(t) => {
+            for (k, v) in t {
+                path.push(PathPart::Key(k.clone()));
+                numeric_leaves(v, path, out);
+                path.pop();
+            }
+        }
+        toml::Value::Array(a) => {
+            for (i, v) in a.iter().enumerate() {
+                path.push(PathPart::Index(i));
+                numeric_leaves(v, path, out);
+                path.pop();
+            }
+        }
+        _ => {}
+    }
+}
+
+/// The structured-name form of a path: `drive[1].stiffness`.
+fn path_name(path: &[PathPart]) -> String {
+    let mut s = String::new();
+    for p in path {
+        match p {
+            PathPart::Key(k) => {
+                if !s.is_empty() {
+                    s.push('.');
+                }
+                s.push_str(k);
+            }
+            PathPart::Index(i) => s.push_str(&format!("[{}]", i + 1)),
+        }
+    }
+    s
+}
+
+fn element_value(element: &Element) -> toml::Value {
+    toml::Value::try_from(element).expect("a validated element serializes to TOML")
+}
+
+fn leaf<'a>(value: &'a mut toml::Value, path: &[PathPart]) -> Option<&'a mut toml::Value> {
+    path.iter().try_fold(value, |v, p| match p {
+        PathPart::Key(k) => v.as_table_mut()?.get_mut(k),
+        PathPart::Index(i) => v.as_array_mut()?.get_mut(*i),
+    })
+}
+
+impl VariableTable {
+    /// Builds the table of a model with the solver defaults `options` and start speed
+    /// `initial_rpm`.
+    pub fn new(model: &Model, options: &SolverOptions, initial_rpm: f64) -> VariableTable {
+        let mut vars: Vec<Variable> = Vec::new();
+        let mut push = |name: String,
+                        causality: Causality,
+                        variability: Variability,
+                        var_type: VarType,
+                        unit: &'static str,
+                        start: Option<f64>,
+                        description: String,
+                        binding: Binding| {
+            let value_reference = vars.len() as u32;
+            vars.push(Variable {
+                name,
+                value_reference,
+                causality,
+                variability,
+                var_type,
+                unit,
+                start,
+                description,
+                binding,
+            });
+        };
+        use Causality as C;
+        use Variability as V;
+        push(
+            "time".into(),
+            C::Independent,
+            V::Continuous,
+            VarType::Real,
+            "s",
+            None,
+            "Simulation time".into(),
+            Binding::Time,
+        );
+        let input = &model.nodes[model.input].name;
+        push(
+            "engine_torque".into(),
+            C::Input,
+            V::Continuous,
+            VarType::Real,
+            "N.m",
+            Some(0.0),
+            format!("Engine torque acting on node '{input}'"),
+            Binding::EngineTorque,
+        );
+        for &n in &model.outputs {
+            let node = &model.nodes[n];
+            match node.kind {
+                NodeKind::Rotation => push(
+                    format!("{}.speed", node.name),
+                    C::Output,
+                    V::Continuous,
+                    VarType::Real,
+                    "rad/s",
+                    None,
+                    format!("Angular speed of node '{}'", node.name),
+                    Binding::Speed(n),
+                ),
+                NodeKind::Translation => push(
+                    format!("{}.velocity", node.name),
+                    C::Output,
+                    V::Continuous,
+                    VarType::Real,
+                    "m/s",
+                    None,
+                    format!("Velocity of node '{}'", node.name),
+                    Binding::Velocity(n),
+                ),
+            }
+        }
+        push(
+            format!("{input}.angle"),
+            C::Output,
+            V::Continuous,
+            VarType::Real,
+            "rad",
+            None,
+            format!("Angle of the input node '{input}' (crank angle)"),
+            Binding::Angle(model.input),
+        );
+        for &e in &model.torques {
+            let el = &model.elements[e];
+            let translational = matches!(el, Element::TranslationalSpring(_));
+            push(
+                format!("{}.torque", el.name()),
+                C::Output,
+                V::Continuous,
+                VarType::Real,
+                if translational { "N" } else { "N.m" },
+                None,
+                format!(
+                    "{} transmitted by element '{}'",
+                    if translational { "Force" } else { "Torque" },
+                    el.name()
+                ),
+                Binding::Torque(e),
+            );
+        }
+        for (i, node) in model.nodes.iter().enumerate() {
+            let (field, unit) = match node.kind {
+                NodeKind::Rotation => ("inertia", "kg.m2"),
+                NodeKind::Translation => ("mass", "kg"),
+            };
+            push(
+                format!("{}.{field}", node.name),
+                C::Parameter,
+                V::Fixed,
+                VarType::Real,
+                unit,
+                Some(node.own_mass()),
+                format!("Own {field} of node '{}'", node.name),
+                Binding::Param(Param::NodeMass(i)),
+            );
+        }
+        for (e, el) in model.elements.iter().enumerate() {
+            let value = element_value(el);
+            let mut paths = Vec::new();
+            numeric_leaves(&value, &mut Vec::new(), &mut paths);
+            for path in paths {
+                let mut v = value.clone();
+                let start = leaf(&mut v, &path).and_then(|x| x.as_float());
+                let field = match path.iter().rev().find_map(|p| match p {
+                    PathPart::Key(k) => Some(k.as_str()),
+                    PathPart::Index(_) => None,
+                }) {
+                    Some(f) => f.to_string(),
+                    None => continue,
+                };
+                let pname = path_name(&path);
+                push(
+                    format!("{}.{pname}", el.name()),
+                    C::Parameter,
+                    V::Fixed,
+                    VarType::Real,
+                    field_unit(el, &field),
+                    start,
+                    format!("Field '{pname}' of {} '{}'", el.type_name(), el.name()),
+                    Binding::Param(Param::ElementField { element: e, path }),
+                );
+            }
+        }
+        for (l, load) in model.loads.iter().enumerate() {
+            let Load::RoadLoad(r) = load;
+            let mut fields = vec![("rolling", "N", r.rolling), ("aero", "N.s2/m2", r.aero)];
+            if let Some(s) = r.smoothing {
+                fields.push(("smoothing", "s/m", s));
+            }
+            for (field, unit, start) in fields {
+                push(
+                    format!("road_load[{}].{field}", l + 1),
+                    C::Parameter,
+                    V::Fixed,
+                    VarType::Real,
+                    unit,
+                    Some(start),
+                    format!("Field '{field}' of the road load on node '{}'", r.node),
+                    Binding::Param(Param::LoadField {
+                        load: l,
+                        field: field.to_string(),
+                    }),
+                );
+            }
+        }
+        push(
+            "solver.modal_damping".into(),
+            C::Parameter,
+            V::Fixed,
+            VarType::Real,
+            "",
+            Some(options.modal_damping),
+            "Damping ratio on every elastic mode (rigid-body modes undamped)".into(),
+            Binding::Param(Param::ModalDamping),
+        );
+        push(
+            "solver.modes".into(),
+            C::Parameter,
+            V::Fixed,
+            VarType::Integer,
+            "",
+            Some(options.modes.unwrap_or(0) as f64),
+            "Number of retained modes (pseudo-modal solver)".into(),
+            Binding::Param(Param::Modes),
+        );
+        push(
+            "solver.step".into(),
+            C::Parameter,
+            V::Fixed,
+            VarType::Real,
+            "s",
+            Some(options.step),
+            "Internal integration step; communication steps must be multiples of it".into(),
+            Binding::Param(Param::Step),
+        );
+        push(
+            "initial_rpm".into(),
+            C::Parameter,
+            V::Fixed,
+            VarType::Real,
+            "rpm",
+            Some(initial_rpm),
+            "Engine speed at the start (rigid-body motion at kinematically consistent speeds)"
+                .into(),
+            Binding::Param(Param::InitialRpm),
+        );
+        VariableTable { variables: vars }
+    }
+
+    /// The variable with this value reference.
+    pub fn get(&self, vr: u32) -> Option<&Variable> {
+        self.variables.get(vr as usize)
+    }
+
+    /// The variable with this name.
+    pub fn by_name(&self, name: &str) -> Option<&Variable> {
+        self.variables.iter().find(|v| v.name == name)
+    }
+
+    /// A text fingerprint of the interface (names, value references, types, causalities) that
+    /// the instantiation token is derived from.
+    pub fn fingerprint(&self) -> String {
+        self.variables
+            .iter()
+            .map(|v| {
+                format!(
+                    "{}:{}:{:?}:{}\n",
+                    v.value_reference,
+                    v.name,
+                    v.var_type,
+                    v.causality.as_str()
+                )
+            })
+            .collect()
+    }
+}
+
+/// Applies physical parameter values (`(param, value)` pairs) to a copy of `model` and
+/// re-validates it. Solver parameters are ignored here.
+pub fn apply_parameters(model: &Model, values: &[(&Param, f64)]) -> Result<Model, ModelError> {
+    let mut m = model.clone();
+    let mut touched: Vec<Option<toml::Value>> = vec![None; m.elements.len()];
+    for &(p, v) in values {
+        match p {
+            Param::NodeMass(n) => {
+                let node = &mut m.nodes[*n];
+                match node.kind {
+                    NodeKind::Rotation => node.inertia = Some(v),
+                    NodeKind::Translation => node.mass = Some(v),
+                }
+            }
+            Param::ElementField { element, path } => {
+                let value =
+                    touched[*element].get_or_insert_with(|| element_value(&m.elements[*element]));
+                if let Some(x) = leaf(value, path) {
+                    *x = toml::Value::Float(v);
+                }
+            }
+            Param::LoadField { load, field } => {
+                let Load::RoadLoad(r) = &mut m.loads[*load];
+                match field.as_str() {
+                    "rolling" => r.rolling = v,
+                    "aero" => r.aero = v,
+                    _ => r.smoothing = Some(v),
+                }
+            }
+            Param::ModalDamping | Param::Modes | Param::Step | Param::InitialRpm => {}
+        }
+    }
+    for (e, value) in touched.into_iter().enumerate() {
+        if let Some(value) = value {
+            m.elements[e] = value
+                .try_into()
+                .map_err(|err: toml::de::Error| ModelError::Item {
+                    file: m.file.clone(),
+                    item: "element",
+                    name: m.elements[e].name().to_string(),
+                    message: err.message().trim().to_string(),
+                })?;
+        }
+    }
+    m.revalidate()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn value_references_are_positions_and_names_unique() {
+        let model = Model::default_model();
+        let table = VariableTable::new(&model, &SolverOptions::default(), 1000.0);
+        let mut names = std::collections::HashSet::new();
+        for (i, v) in table.variables.iter().enumerate() {
+            assert_eq!(v.value_reference as usize, i);
+            assert!(names.insert(v.name.clone()), "duplicate {}", v.name);
+            assert!(
+                v.unit.is_empty() || UNITS.iter().any(|u| u.name == v.unit),
+                "{}",
+                v.unit
+            );
+        }
+        let k = table
+            .by_name("clutch.drive[2].stiffness")
+            .expect("clutch main stage");
+        assert_eq!(k.start, Some(600.0));
+        assert_eq!(k.unit, "N.m/rad");
+        assert!(table.by_name("vehicle.mass").is_some());
+        assert!(table.by_name("flywheel.angle").is_some());
+        assert!(table.by_name("vehicle.velocity").is_some());
+    }
+
+    #[test]
+    fn applying_parameters_changes_the_model_and_rejects_bad_values() {
+        let model = Model::default_model();
+        let table = VariableTable::new(&model, &SolverOptions::default(), 1000.0);
+        let Binding::Param(p) = &table.by_name("clutch.drive[2].stiffness").unwrap().binding else {
+            panic!()
+        };
+        let changed = apply_parameters(&model, &[(p, 900.0)]).unwrap();
+        let Element::ClutchDamper(c) = &changed.elements[model.element_index("clutch").unwrap()]
+        else {
+            panic!()
+        };
+        assert_eq!(c.drive[1].stiffness, 900.0);
+        let err = apply_parameters(&model, &[(p, -5.0)])
+            .unwrap_err()
+            .to_string();
+        assert!(
+            err.contains("drive[2].stiffness") && err.contains("positive"),
+            "{err}"
+        );
+    }
+}
