@@ -1,0 +1,501 @@
+//! The FMU packager: writes `modelDescription.xml` (FMI 2.0 and 3.0) from the variable table of
+//! [`driveline::fmi::variables`], builds the `cdylib` and zips the archives.
+//!
+//! The XML is generated from the same [`VariableTable`] the shared library answers to, so value
+//! references cannot drift apart; the instantiation token (FMI 2 `guid`) hashes the table and the
+//! model text, and the library refuses resources that do not match it.
+
+use driveline::fmi::variables::{Causality, UNITS, VarType, VariableTable};
+use driveline::fmi::{MODEL_IDENTIFIER, instantiation_token, slave::DEFAULT_INITIAL_RPM};
+use driveline::model::Model;
+use driveline::transient::SolverOptions;
+use quick_xml::Writer;
+use quick_xml::events::{BytesDecl, BytesEnd, BytesStart, Event};
+use std::io::Write;
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+/// FMI version of a description or archive.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum FmiVersion {
+    /// FMI 2.0 co-simulation.
+    Fmi2,
+    /// FMI 3.0 co-simulation.
+    Fmi3,
+}
+
+impl FmiVersion {
+    /// Folder name used under `target/fmu/` and `modelDescription/<model>/`.
+    pub fn dir(self) -> &'static str {
+        match self {
+            FmiVersion::Fmi2 => "fmi2",
+            FmiVersion::Fmi3 => "fmi3",
+        }
+    }
+
+    /// Platform folder of the binary inside the archive.
+    pub fn platform(self) -> &'static str {
+        match self {
+            FmiVersion::Fmi2 => "linux64",
+            FmiVersion::Fmi3 => "x86_64-linux",
+        }
+    }
+}
+
+/// Errors of packaging.
+#[derive(Debug, thiserror::Error)]
+pub enum BuildError {
+    /// File system.
+    #[error("{path}: {source}")]
+    Io {
+        /// The path.
+        path: String,
+        /// The error.
+        source: std::io::Error,
+    },
+    /// The model file is invalid.
+    #[error(transparent)]
+    Model(#[from] driveline::model::ModelError),
+    /// cargo failed.
+    #[error("building the shared library failed: {0}")]
+    Cargo(String),
+    /// Zip writing.
+    #[error("writing the archive: {0}")]
+    Zip(#[from] zip::result::ZipError),
+}
+
+fn io(path: &Path) -> impl FnOnce(std::io::Error) -> BuildError + '_ {
+    move |source| BuildError::Io {
+        path: path.display().to_string(),
+        source,
+    }
+}
+
+struct Xml {
+    w: Writer<Vec<u8>>,
+}
+
+impl Xml {
+    fn new() -> Xml {
+        let mut w = Writer::new_with_indent(Vec::new(), b' ', 2);
+        w.write_event(Event::Decl(BytesDecl::new("1.0", Some("UTF-8"), None)))
+            .expect("writing to memory");
+        Xml { w }
+    }
+    fn start(name: &str, attrs: &[(&str, String)]) -> BytesStart<'static> {
+        let mut e = BytesStart::new(name.to_string());
+        for (k, v) in attrs {
+            e.push_attribute((*k, v.as_str()));
+        }
+        e
+    }
+    fn open(&mut self, name: &str, attrs: &[(&str, String)]) {
+        self.w
+            .write_event(Event::Start(Self::start(name, attrs)))
+            .expect("writing to memory");
+    }
+    fn empty(&mut self, name: &str, attrs: &[(&str, String)]) {
+        self.w
+            .write_event(Event::Empty(Self::start(name, attrs)))
+            .expect("writing to memory");
+    }
+    fn close(&mut self, name: &str) {
+        self.w
+            .write_event(Event::End(BytesEnd::new(name.to_string())))
+            .expect("writing to memory");
+    }
+    fn finish(self) -> String {
+        let mut s = String::from_utf8(self.w.into_inner()).expect("UTF-8 XML");
+        s.push('\n');
+        s
+    }
+}
+
+/// Formats a number for the XML (shortest form that reads back exactly).
+fn num(x: f64) -> String {
+    format!("{x}")
+}
+
+/// The variable table of a model with the FMU's defaults.
+pub fn variable_table(model: &Model) -> VariableTable {
+    VariableTable::new(model, &SolverOptions::default(), DEFAULT_INITIAL_RPM)
+}
+
+const LOG_CATEGORIES: [(&str, &str); 5] = [
+    ("logStatusWarning", "Warnings"),
+    ("logStatusDiscard", "Steps that could not be completed"),
+    (
+        "logStatusError",
+        "Errors: bad input, wrong call sequence, invalid parameters",
+    ),
+    ("logStatusFatal", "Internal errors"),
+    ("logAll", "Debug messages"),
+];
+
+/// `modelDescription.xml` of `model` (whose file text is `model_text`); `date` is the
+/// `generationDateAndTime` (omitted when `None`, as in the checked-in descriptions).
+pub fn model_description(
+    model: &Model,
+    model_text: &str,
+    version: FmiVersion,
+    date: Option<&str>,
+) -> String {
+    let table = variable_table(model);
+    let token = instantiation_token(model_text, &table);
+    let mut x = Xml::new();
+    let mut root = vec![
+        (
+            "fmiVersion",
+            match version {
+                FmiVersion::Fmi2 => "2.0",
+                FmiVersion::Fmi3 => "3.0",
+            }
+            .to_string(),
+        ),
+        ("modelName", model.name.clone()),
+        (
+            match version {
+                FmiVersion::Fmi2 => "guid",
+                FmiVersion::Fmi3 => "instantiationToken",
+            },
+            token,
+        ),
+    ];
+    if let Some(d) = &model.description {
+        root.push(("description", d.clone()));
+    }
+    root.push((
+        "generationTool",
+        format!("Driveline fmu-build {}", env!("CARGO_PKG_VERSION")),
+    ));
+    if let Some(d) = date {
+        root.push(("generationDateAndTime", d.to_string()));
+    }
+    root.push(("variableNamingConvention", "structured".into()));
+    if version == FmiVersion::Fmi2 {
+        root.push(("numberOfEventIndicators", "0".into()));
+    }
+    x.open("fmiModelDescription", &root);
+
+    let t = || "true".to_string();
+    let f = || "false".to_string();
+    let mut cs = vec![
+        ("modelIdentifier", MODEL_IDENTIFIER.to_string()),
+        ("canHandleVariableCommunicationStepSize", t()),
+    ];
+    match version {
+        FmiVersion::Fmi2 => cs.extend([
+            ("canInterpolateInputs", f()),
+            ("maxOutputDerivativeOrder", "0".into()),
+            ("canRunAsynchronuously", f()),
+            ("canBeInstantiatedOnlyOncePerProcess", f()),
+            ("canNotUseMemoryManagementFunctions", t()),
+            ("canGetAndSetFMUstate", t()),
+            ("canSerializeFMUstate", t()),
+            ("providesDirectionalDerivative", f()),
+        ]),
+        FmiVersion::Fmi3 => cs.extend([
+            ("canGetAndSetFMUState", t()),
+            ("canSerializeFMUState", t()),
+            ("providesDirectionalDerivatives", f()),
+            ("providesAdjointDerivatives", f()),
+            ("canBeInstantiatedOnlyOncePerProcess", f()),
+            ("maxOutputDerivativeOrder", "0".into()),
+            ("hasEventMode", f()),
+            ("providesIntermediateUpdate", f()),
+            ("canReturnEarlyAfterIntermediateUpdate", f()),
+        ]),
+    }
+    x.empty("CoSimulation", &cs);
+
+    x.open("UnitDefinitions", &[]);
+    for u in UNITS
+        .iter()
+        .filter(|u| table.variables.iter().any(|v| v.unit == u.name))
+    {
+        x.open("Unit", &[("name", u.name.to_string())]);
+        let mut base: Vec<(&str, String)> = ["kg", "m", "s", "rad"]
+            .iter()
+            .zip(u.base)
+            .filter(|(_, e)| *e != 0)
+            .map(|(n, e)| (*n, e.to_string()))
+            .collect();
+        if u.factor != 1.0 {
+            base.push(("factor", num(u.factor)));
+        }
+        x.empty("BaseUnit", &base);
+        if let Some((name, factor)) = u.display {
+            x.empty(
+                "DisplayUnit",
+                &[("name", name.to_string()), ("factor", num(factor))],
+            );
+        }
+        x.close("Unit");
+    }
+    x.close("UnitDefinitions");
+
+    x.open("LogCategories", &[]);
+    for (name, description) in LOG_CATEGORIES {
+        x.empty(
+            "Category",
+            &[
+                ("name", name.to_string()),
+                ("description", description.to_string()),
+            ],
+        );
+    }
+    x.close("LogCategories");
+    x.empty(
+        "DefaultExperiment",
+        &[
+            ("startTime", "0".into()),
+            ("stopTime", "1".into()),
+            ("stepSize", "0.001".into()),
+        ],
+    );
+
+    x.open("ModelVariables", &[]);
+    for v in &table.variables {
+        let mut attrs = vec![
+            ("name", v.name.clone()),
+            ("valueReference", v.value_reference.to_string()),
+            ("description", v.description.clone()),
+            ("causality", v.causality.as_str().to_string()),
+            ("variability", v.variability.as_str().to_string()),
+        ];
+        match v.causality {
+            Causality::Parameter => attrs.push(("initial", "exact".into())),
+            Causality::Output => attrs.push(("initial", "calculated".into())),
+            _ => {}
+        }
+        let mut type_attrs: Vec<(&str, String)> = Vec::new();
+        if !v.unit.is_empty() && v.var_type == VarType::Real {
+            type_attrs.push(("unit", v.unit.to_string()));
+            if let Some((display, _)) = UNITS
+                .iter()
+                .find(|u| u.name == v.unit)
+                .and_then(|u| u.display)
+            {
+                type_attrs.push(("displayUnit", display.to_string()));
+            }
+        }
+        if let Some(s) = v.start {
+            type_attrs.push((
+                "start",
+                match v.var_type {
+                    VarType::Real => num(s),
+                    VarType::Integer => format!("{}", s as i64),
+                },
+            ));
+        }
+        match version {
+            FmiVersion::Fmi2 => {
+                x.open("ScalarVariable", &attrs);
+                x.empty(
+                    match v.var_type {
+                        VarType::Real => "Real",
+                        VarType::Integer => "Integer",
+                    },
+                    &type_attrs,
+                );
+                x.close("ScalarVariable");
+            }
+            FmiVersion::Fmi3 => {
+                attrs.extend(type_attrs);
+                x.empty(
+                    match v.var_type {
+                        VarType::Real => "Float64",
+                        VarType::Integer => "Int32",
+                    },
+                    &attrs,
+                );
+            }
+        }
+    }
+    x.close("ModelVariables");
+
+    x.open("ModelStructure", &[]);
+    let outputs: Vec<_> = table
+        .variables
+        .iter()
+        .filter(|v| v.causality == Causality::Output)
+        .collect();
+    match version {
+        FmiVersion::Fmi2 => {
+            // FMI 2 refers to variables by 1-based position in ModelVariables.
+            let index =
+                |v: &&driveline::fmi::variables::Variable| (v.value_reference + 1).to_string();
+            x.open("Outputs", &[]);
+            for v in &outputs {
+                x.empty("Unknown", &[("index", index(v))]);
+            }
+            x.close("Outputs");
+            x.open("InitialUnknowns", &[]);
+            for v in &outputs {
+                x.empty("Unknown", &[("index", index(v))]);
+            }
+            x.close("InitialUnknowns");
+        }
+        FmiVersion::Fmi3 => {
+            for v in &outputs {
+                x.empty(
+                    "Output",
+                    &[("valueReference", v.value_reference.to_string())],
+                );
+            }
+            for v in &outputs {
+                x.empty(
+                    "InitialUnknown",
+                    &[("valueReference", v.value_reference.to_string())],
+                );
+            }
+        }
+    }
+    x.close("ModelStructure");
+    x.close("fmiModelDescription");
+    x.finish()
+}
+
+/// The current UTC time as `YYYY-MM-DDThh:mm:ssZ` (or `SOURCE_DATE_EPOCH` when set).
+pub fn now_utc() -> String {
+    let secs = std::env::var("SOURCE_DATE_EPOCH")
+        .ok()
+        .and_then(|s| s.parse::<i64>().ok())
+        .unwrap_or_else(|| {
+            std::time::SystemTime::now()
+                .duration_since(std::time::UNIX_EPOCH)
+                .map(|d| d.as_secs() as i64)
+                .unwrap_or(0)
+        });
+    let (days, rem) = (secs.div_euclid(86_400), secs.rem_euclid(86_400));
+    // Civil-from-days (H. Hinnant).
+    let z = days + 719_468;
+    let era = z.div_euclid(146_097);
+    let doe = z.rem_euclid(146_097);
+    let yoe = (doe - doe / 1460 + doe / 36_524 - doe / 146_096) / 365;
+    let doy = doe - (365 * yoe + yoe / 4 - yoe / 100);
+    let mp = (5 * doy + 2) / 153;
+    let d = doy - (153 * mp + 2) / 5 + 1;
+    let m = if mp < 10 { mp + 3 } else { mp - 9 };
+    let y = yoe + era * 400 + i64::from(m <= 2);
+    format!(
+        "{y:04}-{m:02}-{d:02}T{:02}:{:02}:{:02}Z",
+        rem / 3600,
+        rem % 3600 / 60,
+        rem % 60
+    )
+}
+
+/// Builds the `cdylib` in release mode: with `cargo zigbuild` for glibc 2.17 when it is on the
+/// PATH (or `DRIVELINE_ZIGBUILD=1`), else with plain `cargo build`. Returns the library path.
+pub fn build_cdylib(workspace: &Path) -> Result<PathBuf, BuildError> {
+    let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".into());
+    let zig = std::env::var("DRIVELINE_ZIGBUILD")
+        .map(|v| v != "0")
+        .unwrap_or_else(|_| {
+            Command::new(&cargo)
+                .args(["zigbuild", "--help"])
+                .output()
+                .is_ok_and(|o| o.status.success())
+        });
+    let mut cmd = Command::new(&cargo);
+    cmd.current_dir(workspace);
+    let lib = if zig {
+        cmd.args([
+            "zigbuild",
+            "--release",
+            "--lib",
+            "-p",
+            "driveline",
+            "--target",
+            "x86_64-unknown-linux-gnu.2.17",
+        ]);
+        workspace.join("target/x86_64-unknown-linux-gnu/release/libdriveline.so")
+    } else {
+        cmd.args(["build", "--release", "--lib", "-p", "driveline"]);
+        workspace.join("target/release/libdriveline.so")
+    };
+    let status = cmd.status().map_err(|e| BuildError::Cargo(e.to_string()))?;
+    if !status.success() {
+        return Err(BuildError::Cargo(format!("{cmd:?} exited with {status}")));
+    }
+    Ok(lib)
+}
+
+/// Writes `<out>/fmi2/Driveline.fmu` and `<out>/fmi3/Driveline.fmu` for the model file
+/// `model_path` with the shared library `lib`; returns the two archive paths.
+pub fn package(model_path: &Path, lib: &Path, out: &Path) -> Result<Vec<PathBuf>, BuildError> {
+    let text = std::fs::read_to_string(model_path).map_err(io(model_path))?;
+    let is_json = model_path
+        .extension()
+        .is_some_and(|e| e.eq_ignore_ascii_case("json"));
+    let file = model_path.display().to_string();
+    let model = if is_json {
+        Model::from_json_str(&text, &file)?
+    } else {
+        Model::from_toml_str(&text, &file)?
+    };
+    let binary = std::fs::read(lib).map_err(io(lib))?;
+    let date = now_utc();
+    let mut written = Vec::new();
+    for version in [FmiVersion::Fmi2, FmiVersion::Fmi3] {
+        let dir = out.join(version.dir());
+        std::fs::create_dir_all(&dir).map_err(io(&dir))?;
+        let path = dir.join(format!("{MODEL_IDENTIFIER}.fmu"));
+        let f = std::fs::File::create(&path).map_err(io(&path))?;
+        let mut zip = zip::ZipWriter::new(f);
+        let opts = zip::write::SimpleFileOptions::default()
+            .compression_method(zip::CompressionMethod::Deflated);
+        zip.start_file("modelDescription.xml", opts)?;
+        zip.write_all(model_description(&model, &text, version, Some(&date)).as_bytes())
+            .map_err(io(&path))?;
+        zip.start_file(
+            format!("binaries/{}/{MODEL_IDENTIFIER}.so", version.platform()),
+            opts.unix_permissions(0o755),
+        )?;
+        zip.write_all(&binary).map_err(io(&path))?;
+        zip.start_file(
+            format!(
+                "resources/{}",
+                if is_json { "model.json" } else { "model.toml" }
+            ),
+            opts,
+        )?;
+        zip.write_all(text.as_bytes()).map_err(io(&path))?;
+        zip.finish()?;
+        written.push(path);
+    }
+    Ok(written)
+}
+
+/// Path of the checked-in description of a model file for a version:
+/// `modelDescription/<model file stem>/<fmi2|fmi3>/modelDescription.xml`.
+pub fn checked_in_path(workspace: &Path, model_path: &Path, version: FmiVersion) -> PathBuf {
+    let stem = model_path
+        .file_stem()
+        .map(|s| s.to_string_lossy().into_owned())
+        .unwrap_or_default();
+    workspace
+        .join("modelDescription")
+        .join(stem)
+        .join(version.dir())
+        .join("modelDescription.xml")
+}
+
+/// The checked-in form (no generation date) of a model file's description.
+pub fn checked_in_description(
+    model_path: &Path,
+    version: FmiVersion,
+) -> Result<String, BuildError> {
+    let text = std::fs::read_to_string(model_path).map_err(io(model_path))?;
+    let file = model_path.display().to_string();
+    let model = if model_path
+        .extension()
+        .is_some_and(|e| e.eq_ignore_ascii_case("json"))
+    {
+        Model::from_json_str(&text, &file)?
+    } else {
+        Model::from_toml_str(&text, &file)?
+    };
+    Ok(model_description(&model, &text, version, None))
+}

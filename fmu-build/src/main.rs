@@ -1,0 +1,65 @@
+//! `cargo run --release -p fmu-build -- [MODEL] [--lib PATH] [--write-descriptions]`
+//!
+//! Builds the shared library (cargo-zigbuild for glibc 2.17 when available), then writes
+//! `target/fmu/fmi2/Driveline.fmu` and `target/fmu/fmi3/Driveline.fmu` for MODEL (default
+//! `examples/compact_fwd_car.toml`). `--lib PATH` packages an existing library instead of
+//! building; `--write-descriptions` only regenerates the checked-in
+//! `modelDescription/<model>/<fmi2|fmi3>/modelDescription.xml` of every `examples/*.toml`.
+
+use fmu_build::{FmiVersion, build_cdylib, checked_in_description, checked_in_path, package};
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+
+fn run() -> Result<(), Box<dyn std::error::Error>> {
+    let workspace = Path::new(env!("CARGO_MANIFEST_DIR"))
+        .parent()
+        .expect("fmu-build is a workspace member")
+        .to_path_buf();
+    let mut model = workspace.join("examples/compact_fwd_car.toml");
+    let mut lib: Option<PathBuf> = None;
+    let mut args = std::env::args().skip(1);
+    while let Some(a) = args.next() {
+        match a.as_str() {
+            "--lib" => lib = Some(args.next().ok_or("--lib needs a path")?.into()),
+            "--write-descriptions" => {
+                let mut files: Vec<PathBuf> = std::fs::read_dir(workspace.join("examples"))?
+                    .filter_map(|e| e.ok().map(|e| e.path()))
+                    .filter(|p| p.extension().is_some_and(|e| e == "toml"))
+                    .collect();
+                files.sort();
+                for f in files {
+                    for v in [FmiVersion::Fmi2, FmiVersion::Fmi3] {
+                        let path = checked_in_path(&workspace, &f, v);
+                        std::fs::create_dir_all(path.parent().expect("has a parent"))?;
+                        std::fs::write(&path, checked_in_description(&f, v)?)?;
+                        println!("wrote {}", path.display());
+                    }
+                }
+                return Ok(());
+            }
+            "-h" | "--help" => {
+                println!("usage: fmu-build [MODEL] [--lib PATH] [--write-descriptions]");
+                return Ok(());
+            }
+            _ => model = PathBuf::from(a),
+        }
+    }
+    let lib = match lib {
+        Some(l) => l,
+        None => build_cdylib(&workspace)?,
+    };
+    for fmu in package(&model, &lib, &workspace.join("target/fmu"))? {
+        println!("wrote {}", fmu.display());
+    }
+    Ok(())
+}
+
+fn main() -> ExitCode {
+    match run() {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("error: {e}");
+            ExitCode::FAILURE
+        }
+    }
+}

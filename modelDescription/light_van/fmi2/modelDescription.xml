@@ -1,0 +1,423 @@
+<?xml version="1.0" encoding="UTF-8"?>
+<fmiModelDescription fmiVersion="2.0" modelName="light_van" guid="{c1bf4ec0-c69b-2099-47be-0b371545c0fc}" description="Light FWD van (Renault Master class), 1st gear, one-piece left and two-piece right drive shaft with Hooke&apos;s joints" generationTool="Driveline fmu-build 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+  <CoSimulation modelIdentifier="Driveline" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
+  <UnitDefinitions>
+    <Unit name="s">
+      <BaseUnit s="1"/>
+    </Unit>
+    <Unit name="N.m">
+      <BaseUnit kg="1" m="2" s="-2"/>
+    </Unit>
+    <Unit name="N">
+      <BaseUnit kg="1" m="1" s="-2"/>
+    </Unit>
+    <Unit name="rad/s">
+      <BaseUnit s="-1" rad="1"/>
+      <DisplayUnit name="rpm" factor="9.549296585513721"/>
+    </Unit>
+    <Unit name="m/s">
+      <BaseUnit m="1" s="-1"/>
+      <DisplayUnit name="km/h" factor="3.6"/>
+    </Unit>
+    <Unit name="rad">
+      <BaseUnit rad="1"/>
+      <DisplayUnit name="deg" factor="57.29577951308232"/>
+    </Unit>
+    <Unit name="rpm">
+      <BaseUnit s="-1" rad="1" factor="0.10471975511965977"/>
+    </Unit>
+    <Unit name="m">
+      <BaseUnit m="1"/>
+    </Unit>
+    <Unit name="kg">
+      <BaseUnit kg="1"/>
+    </Unit>
+    <Unit name="kg.m2">
+      <BaseUnit kg="1" m="2"/>
+    </Unit>
+    <Unit name="N.m/rad">
+      <BaseUnit kg="1" m="2" s="-2" rad="-1"/>
+    </Unit>
+    <Unit name="N.m.s/rad">
+      <BaseUnit kg="1" m="2" s="-1" rad="-1"/>
+    </Unit>
+    <Unit name="N/m">
+      <BaseUnit kg="1" s="-2"/>
+    </Unit>
+    <Unit name="N.s/m">
+      <BaseUnit kg="1" s="-1"/>
+    </Unit>
+    <Unit name="N.s2/m2">
+      <BaseUnit kg="1" m="-1"/>
+    </Unit>
+    <Unit name="s/rad">
+      <BaseUnit s="1" rad="-1"/>
+    </Unit>
+    <Unit name="Pa">
+      <BaseUnit kg="1" m="-1" s="-2"/>
+    </Unit>
+    <Unit name="kg/m3">
+      <BaseUnit kg="1" m="-3"/>
+    </Unit>
+  </UnitDefinitions>
+  <LogCategories>
+    <Category name="logStatusWarning" description="Warnings"/>
+    <Category name="logStatusDiscard" description="Steps that could not be completed"/>
+    <Category name="logStatusError" description="Errors: bad input, wrong call sequence, invalid parameters"/>
+    <Category name="logStatusFatal" description="Internal errors"/>
+    <Category name="logAll" description="Debug messages"/>
+  </LogCategories>
+  <DefaultExperiment startTime="0" stopTime="1" stepSize="0.001"/>
+  <ModelVariables>
+    <ScalarVariable name="time" valueReference="0" description="Simulation time" causality="independent" variability="continuous">
+      <Real unit="s"/>
+    </ScalarVariable>
+    <ScalarVariable name="engine_torque" valueReference="1" description="Engine torque acting on node &apos;flywheel&apos;" causality="input" variability="continuous">
+      <Real unit="N.m" start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="flywheel.speed" valueReference="2" description="Angular speed of node &apos;flywheel&apos;" causality="output" variability="continuous" initial="calculated">
+      <Real unit="rad/s" displayUnit="rpm"/>
+    </ScalarVariable>
+    <ScalarVariable name="clutch_hub.speed" valueReference="3" description="Angular speed of node &apos;clutch_hub&apos;" causality="output" variability="continuous" initial="calculated">
+      <Real unit="rad/s" displayUnit="rpm"/>
+    </ScalarVariable>
+    <ScalarVariable name="primary_shaft.speed" valueReference="4" description="Angular speed of node &apos;primary_shaft&apos;" causality="output" variability="continuous" initial="calculated">
+      <Real unit="rad/s" displayUnit="rpm"/>
+    </ScalarVariable>
+    <ScalarVariable name="secondary_shaft.speed" valueReference="5" description="Angular speed of node &apos;secondary_shaft&apos;" causality="output" variability="continuous" initial="calculated">
+      <Real unit="rad/s" displayUnit="rpm"/>
+    </ScalarVariable>
+    <ScalarVariable name="gear3_pinion.speed" valueReference="6" description="Angular speed of node &apos;gear3_pinion&apos;" causality="output" variability="continuous" initial="calculated">
+      <Real unit="rad/s" displayUnit="rpm"/>
+    </ScalarVariable>
+    <ScalarVariable name="crown.speed" valueReference="7" description="Angular speed of node &apos;crown&apos;" causality="output" variability="continuous" initial="calculated">
+      <Real unit="rad/s" displayUnit="rpm"/>
+    </ScalarVariable>
+    <ScalarVariable name="wheel_left.speed" valueReference="8" description="Angular speed of node &apos;wheel_left&apos;" causality="output" variability="continuous" initial="calculated">
+      <Real unit="rad/s" displayUnit="rpm"/>
+    </ScalarVariable>
+    <ScalarVariable name="wheel_right.speed" valueReference="9" description="Angular speed of node &apos;wheel_right&apos;" causality="output" variability="continuous" initial="calculated">
+      <Real unit="rad/s" displayUnit="rpm"/>
+    </ScalarVariable>
+    <ScalarVariable name="vehicle.velocity" valueReference="10" description="Velocity of node &apos;vehicle&apos;" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m/s" displayUnit="km/h"/>
+    </ScalarVariable>
+    <ScalarVariable name="flywheel.angle" valueReference="11" description="Angle of the input node &apos;flywheel&apos; (crank angle)" causality="output" variability="continuous" initial="calculated">
+      <Real unit="rad" displayUnit="deg"/>
+    </ScalarVariable>
+    <ScalarVariable name="clutch.torque" valueReference="12" description="Torque transmitted by element &apos;clutch&apos;" causality="output" variability="continuous" initial="calculated">
+      <Real unit="N.m"/>
+    </ScalarVariable>
+    <ScalarVariable name="driveshaft_left.torque" valueReference="13" description="Torque transmitted by element &apos;driveshaft_left&apos;" causality="output" variability="continuous" initial="calculated">
+      <Real unit="N.m"/>
+    </ScalarVariable>
+    <ScalarVariable name="driveshaft_right.torque" valueReference="14" description="Torque transmitted by element &apos;driveshaft_right&apos;" causality="output" variability="continuous" initial="calculated">
+      <Real unit="N.m"/>
+    </ScalarVariable>
+    <ScalarVariable name="flywheel.inertia" valueReference="15" description="Own inertia of node &apos;flywheel&apos;" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="kg.m2" start="0.25"/>
+    </ScalarVariable>
+    <ScalarVariable name="clutch_hub.inertia" valueReference="16" description="Own inertia of node &apos;clutch_hub&apos;" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="kg.m2" start="0.0025"/>
+    </ScalarVariable>
+    <ScalarVariable name="primary_shaft.inertia" valueReference="17" description="Own inertia of node &apos;primary_shaft&apos;" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="kg.m2" start="0.003"/>
+    </ScalarVariable>
+    <ScalarVariable name="secondary_shaft.inertia" valueReference="18" description="Own inertia of node &apos;secondary_shaft&apos;" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="kg.m2" start="0.005"/>
+    </ScalarVariable>
+    <ScalarVariable name="gear1_wheel.inertia" valueReference="19" description="Own inertia of node &apos;gear1_wheel&apos;" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="kg.m2" start="0.0025"/>
+    </ScalarVariable>
+    <ScalarVariable name="gear3_pinion.inertia" valueReference="20" description="Own inertia of node &apos;gear3_pinion&apos;" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="kg.m2" start="0.00035"/>
+    </ScalarVariable>
+    <ScalarVariable name="crown.inertia" valueReference="21" description="Own inertia of node &apos;crown&apos;" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="kg.m2" start="0.07"/>
+    </ScalarVariable>
+    <ScalarVariable name="side_left.inertia" valueReference="22" description="Own inertia of node &apos;side_left&apos;" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="kg.m2" start="0.003"/>
+    </ScalarVariable>
+    <ScalarVariable name="side_right.inertia" valueReference="23" description="Own inertia of node &apos;side_right&apos;" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="kg.m2" start="0.0015"/>
+    </ScalarVariable>
+    <ScalarVariable name="shaft_left_in.inertia" valueReference="24" description="Own inertia of node &apos;shaft_left_in&apos;" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="kg.m2" start="0.0005"/>
+    </ScalarVariable>
+    <ScalarVariable name="shaft_left_out.inertia" valueReference="25" description="Own inertia of node &apos;shaft_left_out&apos;" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="kg.m2" start="0.0008"/>
+    </ScalarVariable>
+    <ScalarVariable name="intermediate_in.inertia" valueReference="26" description="Own inertia of node &apos;intermediate_in&apos;" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="kg.m2" start="0.001"/>
+    </ScalarVariable>
+    <ScalarVariable name="intermediate_out.inertia" valueReference="27" description="Own inertia of node &apos;intermediate_out&apos;" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="kg.m2" start="0.001"/>
+    </ScalarVariable>
+    <ScalarVariable name="shaft_right_in.inertia" valueReference="28" description="Own inertia of node &apos;shaft_right_in&apos;" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="kg.m2" start="0.001"/>
+    </ScalarVariable>
+    <ScalarVariable name="shaft_right_out.inertia" valueReference="29" description="Own inertia of node &apos;shaft_right_out&apos;" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="kg.m2" start="0.0008"/>
+    </ScalarVariable>
+    <ScalarVariable name="wheel_left.inertia" valueReference="30" description="Own inertia of node &apos;wheel_left&apos;" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="kg.m2" start="1.4"/>
+    </ScalarVariable>
+    <ScalarVariable name="wheel_right.inertia" valueReference="31" description="Own inertia of node &apos;wheel_right&apos;" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="kg.m2" start="1.4"/>
+    </ScalarVariable>
+    <ScalarVariable name="front_left.mass" valueReference="32" description="Own mass of node &apos;front_left&apos;" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="kg" start="50"/>
+    </ScalarVariable>
+    <ScalarVariable name="front_right.mass" valueReference="33" description="Own mass of node &apos;front_right&apos;" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="kg" start="50"/>
+    </ScalarVariable>
+    <ScalarVariable name="vehicle.mass" valueReference="34" description="Own mass of node &apos;vehicle&apos;" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="kg" start="2800"/>
+    </ScalarVariable>
+    <ScalarVariable name="clutch.coast[1].hysteresis" valueReference="35" description="Field &apos;coast[1].hysteresis&apos; of clutch_damper &apos;clutch&apos;" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="N.m" start="3"/>
+    </ScalarVariable>
+    <ScalarVariable name="clutch.coast[1].stiffness" valueReference="36" description="Field &apos;coast[1].stiffness&apos; of clutch_damper &apos;clutch&apos;" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="N.m/rad" start="30"/>
+    </ScalarVariable>
+    <ScalarVariable name="clutch.coast[1].until" valueReference="37" description="Field &apos;coast[1].until&apos; of clutch_damper &apos;clutch&apos;" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="rad" displayUnit="deg" start="0.0524"/>
+    </ScalarVariable>
+    <ScalarVariable name="clutch.coast[2].hysteresis" valueReference="38" description="Field &apos;coast[2].hysteresis&apos; of clutch_damper &apos;clutch&apos;" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="N.m" start="14"/>
+    </ScalarVariable>
+    <ScalarVariable name="clutch.coast[2].stiffness" valueReference="39" description="Field &apos;coast[2].stiffness&apos; of clutch_damper &apos;clutch&apos;" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="N.m/rad" start="700"/>
+    </ScalarVariable>
+    <ScalarVariable name="clutch.coast[2].until" valueReference="40" description="Field &apos;coast[2].until&apos; of clutch_damper &apos;clutch&apos;" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="rad" displayUnit="deg" start="0.2443"/>
+    </ScalarVariable>
+    <ScalarVariable name="clutch.coast[3].hysteresis" valueReference="41" description="Field &apos;coast[3].hysteresis&apos; of clutch_damper &apos;clutch&apos;" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="N.m" start="14"/>
+    </ScalarVariable>
+    <ScalarVariable name="clutch.coast[3].stiffness" valueReference="42" description="Field &apos;coast[3].stiffness&apos; of clutch_damper &apos;clutch&apos;" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="N.m/rad" start="30000"/>
+    </ScalarVariable>
+    <ScalarVariable name="clutch.coast[3].until" valueReference="43" description="Field &apos;coast[3].until&apos; of clutch_damper &apos;clutch&apos;" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="rad" displayUnit="deg" start="0.27"/>
+    </ScalarVariable>
+    <ScalarVariable name="clutch.drive[1].hysteresis" valueReference="44" description="Field &apos;drive[1].hysteresis&apos; of clutch_damper &apos;clutch&apos;" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="N.m" start="3"/>
+    </ScalarVariable>
+    <ScalarVariable name="clutch.drive[1].stiffness" valueReference="45" description="Field &apos;drive[1].stiffness&apos; of clutch_damper &apos;clutch&apos;" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="N.m/rad" start="30"/>
+    </ScalarVariable>
+    <ScalarVariable name="clutch.drive[1].until" valueReference="46" description="Field &apos;drive[1].until&apos; of clutch_damper &apos;clutch&apos;" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="rad" displayUnit="deg" start="0.0698"/>
+    </ScalarVariable>
+    <ScalarVariable name="clutch.drive[2].hysteresis" valueReference="47" description="Field &apos;drive[2].hysteresis&apos; of clutch_damper &apos;clutch&apos;" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="N.m" start="18"/>
+    </ScalarVariable>
+    <ScalarVariable name="clutch.drive[2].stiffness" valueReference="48" description="Field &apos;drive[2].stiffness&apos; of clutch_damper &apos;clutch&apos;" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="N.m/rad" start="1000"/>
+    </ScalarVariable>
+    <ScalarVariable name="clutch.drive[2].until" valueReference="49" description="Field &apos;drive[2].until&apos; of clutch_damper &apos;clutch&apos;" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="rad" displayUnit="deg" start="0.3142"/>
+    </ScalarVariable>
+    <ScalarVariable name="clutch.drive[3].hysteresis" valueReference="50" description="Field &apos;drive[3].hysteresis&apos; of clutch_damper &apos;clutch&apos;" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="N.m" start="18"/>
+    </ScalarVariable>
+    <ScalarVariable name="clutch.drive[3].stiffness" valueReference="51" description="Field &apos;drive[3].stiffness&apos; of clutch_damper &apos;clutch&apos;" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="N.m/rad" start="30000"/>
+    </ScalarVariable>
+    <ScalarVariable name="clutch.drive[3].until" valueReference="52" description="Field &apos;drive[3].until&apos; of clutch_damper &apos;clutch&apos;" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="rad" displayUnit="deg" start="0.34"/>
+    </ScalarVariable>
+    <ScalarVariable name="clutch.preload_coast" valueReference="53" description="Field &apos;preload_coast&apos; of clutch_damper &apos;clutch&apos;" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="N.m" start="5"/>
+    </ScalarVariable>
+    <ScalarVariable name="clutch.preload_drive" valueReference="54" description="Field &apos;preload_drive&apos; of clutch_damper &apos;clutch&apos;" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="N.m" start="6"/>
+    </ScalarVariable>
+    <ScalarVariable name="clutch.smoothing" valueReference="55" description="Field &apos;smoothing&apos; of clutch_damper &apos;clutch&apos;" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="s/rad" start="100"/>
+    </ScalarVariable>
+    <ScalarVariable name="input_shaft.density" valueReference="56" description="Field &apos;density&apos; of shaft &apos;input_shaft&apos;" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="kg/m3" start="7850"/>
+    </ScalarVariable>
+    <ScalarVariable name="input_shaft.diameter" valueReference="57" description="Field &apos;diameter&apos; of shaft &apos;input_shaft&apos;" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m" start="0.027"/>
+    </ScalarVariable>
+    <ScalarVariable name="input_shaft.length" valueReference="58" description="Field &apos;length&apos; of shaft &apos;input_shaft&apos;" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m" start="0.17"/>
+    </ScalarVariable>
+    <ScalarVariable name="input_shaft.shear_modulus" valueReference="59" description="Field &apos;shear_modulus&apos; of shaft &apos;input_shaft&apos;" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="Pa" start="80000000000"/>
+    </ScalarVariable>
+    <ScalarVariable name="mesh1.backlash" valueReference="60" description="Field &apos;backlash&apos; of gear_mesh &apos;mesh1&apos;" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m" start="0.00012"/>
+    </ScalarVariable>
+    <ScalarVariable name="mesh1.damping" valueReference="61" description="Field &apos;damping&apos; of gear_mesh &apos;mesh1&apos;" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="N.s/m" start="2000"/>
+    </ScalarVariable>
+    <ScalarVariable name="mesh1.radii[1]" valueReference="62" description="Field &apos;radii[1]&apos; of gear_mesh &apos;mesh1&apos;" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m" start="0.015865"/>
+    </ScalarVariable>
+    <ScalarVariable name="mesh1.radii[2]" valueReference="63" description="Field &apos;radii[2]&apos; of gear_mesh &apos;mesh1&apos;" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m" start="0.059135"/>
+    </ScalarVariable>
+    <ScalarVariable name="mesh1.stiffness" valueReference="64" description="Field &apos;stiffness&apos; of gear_mesh &apos;mesh1&apos;" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="N/m" start="350000000"/>
+    </ScalarVariable>
+    <ScalarVariable name="mesh3.backlash" valueReference="65" description="Field &apos;backlash&apos; of gear_mesh &apos;mesh3&apos;" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m" start="0.00012"/>
+    </ScalarVariable>
+    <ScalarVariable name="mesh3.damping" valueReference="66" description="Field &apos;damping&apos; of gear_mesh &apos;mesh3&apos;" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="N.s/m" start="1000"/>
+    </ScalarVariable>
+    <ScalarVariable name="mesh3.radii[1]" valueReference="67" description="Field &apos;radii[1]&apos; of gear_mesh &apos;mesh3&apos;" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m" start="0.031154"/>
+    </ScalarVariable>
+    <ScalarVariable name="mesh3.radii[2]" valueReference="68" description="Field &apos;radii[2]&apos; of gear_mesh &apos;mesh3&apos;" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m" start="0.043846"/>
+    </ScalarVariable>
+    <ScalarVariable name="mesh3.stiffness" valueReference="69" description="Field &apos;stiffness&apos; of gear_mesh &apos;mesh3&apos;" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="N/m" start="350000000"/>
+    </ScalarVariable>
+    <ScalarVariable name="drag3.constant" valueReference="70" description="Field &apos;constant&apos; of drag &apos;drag3&apos;" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="N.m" start="0.08"/>
+    </ScalarVariable>
+    <ScalarVariable name="drag3.viscous" valueReference="71" description="Field &apos;viscous&apos; of drag &apos;drag3&apos;" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="N.m.s/rad" start="0.0003"/>
+    </ScalarVariable>
+    <ScalarVariable name="final_drive.backlash" valueReference="72" description="Field &apos;backlash&apos; of gear_mesh &apos;final_drive&apos;" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m" start="0.00016"/>
+    </ScalarVariable>
+    <ScalarVariable name="final_drive.damping" valueReference="73" description="Field &apos;damping&apos; of gear_mesh &apos;final_drive&apos;" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="N.s/m" start="3000"/>
+    </ScalarVariable>
+    <ScalarVariable name="final_drive.radii[1]" valueReference="74" description="Field &apos;radii[1]&apos; of gear_mesh &apos;final_drive&apos;" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m" start="0.03"/>
+    </ScalarVariable>
+    <ScalarVariable name="final_drive.radii[2]" valueReference="75" description="Field &apos;radii[2]&apos; of gear_mesh &apos;final_drive&apos;" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m" start="0.130714"/>
+    </ScalarVariable>
+    <ScalarVariable name="final_drive.stiffness" valueReference="76" description="Field &apos;stiffness&apos; of gear_mesh &apos;final_drive&apos;" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="N/m" start="400000000"/>
+    </ScalarVariable>
+    <ScalarVariable name="tripod_left.stiffness" valueReference="77" description="Field &apos;stiffness&apos; of spring &apos;tripod_left&apos;" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="N.m/rad" start="60000"/>
+    </ScalarVariable>
+    <ScalarVariable name="driveshaft_left.density" valueReference="78" description="Field &apos;density&apos; of shaft &apos;driveshaft_left&apos;" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="kg/m3" start="7850"/>
+    </ScalarVariable>
+    <ScalarVariable name="driveshaft_left.diameter" valueReference="79" description="Field &apos;diameter&apos; of shaft &apos;driveshaft_left&apos;" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m" start="0.032"/>
+    </ScalarVariable>
+    <ScalarVariable name="driveshaft_left.length" valueReference="80" description="Field &apos;length&apos; of shaft &apos;driveshaft_left&apos;" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m" start="0.55"/>
+    </ScalarVariable>
+    <ScalarVariable name="driveshaft_left.shear_modulus" valueReference="81" description="Field &apos;shear_modulus&apos; of shaft &apos;driveshaft_left&apos;" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="Pa" start="80000000000"/>
+    </ScalarVariable>
+    <ScalarVariable name="cv_left.stiffness" valueReference="82" description="Field &apos;stiffness&apos; of spring &apos;cv_left&apos;" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="N.m/rad" start="80000"/>
+    </ScalarVariable>
+    <ScalarVariable name="hooke_right_inner.stiffness" valueReference="83" description="Field &apos;stiffness&apos; of spring &apos;hooke_right_inner&apos;" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="N.m/rad" start="50000"/>
+    </ScalarVariable>
+    <ScalarVariable name="intermediate_shaft.density" valueReference="84" description="Field &apos;density&apos; of shaft &apos;intermediate_shaft&apos;" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="kg/m3" start="7850"/>
+    </ScalarVariable>
+    <ScalarVariable name="intermediate_shaft.diameter" valueReference="85" description="Field &apos;diameter&apos; of shaft &apos;intermediate_shaft&apos;" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m" start="0.036"/>
+    </ScalarVariable>
+    <ScalarVariable name="intermediate_shaft.length" valueReference="86" description="Field &apos;length&apos; of shaft &apos;intermediate_shaft&apos;" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m" start="0.45"/>
+    </ScalarVariable>
+    <ScalarVariable name="intermediate_shaft.shear_modulus" valueReference="87" description="Field &apos;shear_modulus&apos; of shaft &apos;intermediate_shaft&apos;" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="Pa" start="80000000000"/>
+    </ScalarVariable>
+    <ScalarVariable name="hooke_right_middle.stiffness" valueReference="88" description="Field &apos;stiffness&apos; of spring &apos;hooke_right_middle&apos;" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="N.m/rad" start="50000"/>
+    </ScalarVariable>
+    <ScalarVariable name="driveshaft_right.density" valueReference="89" description="Field &apos;density&apos; of shaft &apos;driveshaft_right&apos;" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="kg/m3" start="7850"/>
+    </ScalarVariable>
+    <ScalarVariable name="driveshaft_right.diameter" valueReference="90" description="Field &apos;diameter&apos; of shaft &apos;driveshaft_right&apos;" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m" start="0.032"/>
+    </ScalarVariable>
+    <ScalarVariable name="driveshaft_right.length" valueReference="91" description="Field &apos;length&apos; of shaft &apos;driveshaft_right&apos;" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m" start="0.5"/>
+    </ScalarVariable>
+    <ScalarVariable name="driveshaft_right.shear_modulus" valueReference="92" description="Field &apos;shear_modulus&apos; of shaft &apos;driveshaft_right&apos;" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="Pa" start="80000000000"/>
+    </ScalarVariable>
+    <ScalarVariable name="cv_right.stiffness" valueReference="93" description="Field &apos;stiffness&apos; of spring &apos;cv_right&apos;" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="N.m/rad" start="80000"/>
+    </ScalarVariable>
+    <ScalarVariable name="tyre_left.radius" valueReference="94" description="Field &apos;radius&apos; of tyre &apos;tyre_left&apos;" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m" start="0.335"/>
+    </ScalarVariable>
+    <ScalarVariable name="tyre_left.stiffness" valueReference="95" description="Field &apos;stiffness&apos; of tyre &apos;tyre_left&apos;" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="N/m" start="350000"/>
+    </ScalarVariable>
+    <ScalarVariable name="tyre_right.radius" valueReference="96" description="Field &apos;radius&apos; of tyre &apos;tyre_right&apos;" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m" start="0.335"/>
+    </ScalarVariable>
+    <ScalarVariable name="tyre_right.stiffness" valueReference="97" description="Field &apos;stiffness&apos; of tyre &apos;tyre_right&apos;" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="N/m" start="350000"/>
+    </ScalarVariable>
+    <ScalarVariable name="suspension_left.stiffness" valueReference="98" description="Field &apos;stiffness&apos; of translational_spring &apos;suspension_left&apos;" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="N/m" start="2500000"/>
+    </ScalarVariable>
+    <ScalarVariable name="suspension_right.stiffness" valueReference="99" description="Field &apos;stiffness&apos; of translational_spring &apos;suspension_right&apos;" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="N/m" start="2500000"/>
+    </ScalarVariable>
+    <ScalarVariable name="road_load[1].rolling" valueReference="100" description="Field &apos;rolling&apos; of the road load on node &apos;vehicle&apos;" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="N" start="285"/>
+    </ScalarVariable>
+    <ScalarVariable name="road_load[1].aero" valueReference="101" description="Field &apos;aero&apos; of the road load on node &apos;vehicle&apos;" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="N.s2/m2" start="0.96"/>
+    </ScalarVariable>
+    <ScalarVariable name="solver.modal_damping" valueReference="102" description="Damping ratio on every elastic mode (rigid-body modes undamped)" causality="parameter" variability="fixed" initial="exact">
+      <Real start="0.06"/>
+    </ScalarVariable>
+    <ScalarVariable name="solver.modes" valueReference="103" description="Number of retained modes (pseudo-modal solver)" causality="parameter" variability="fixed" initial="exact">
+      <Integer start="20"/>
+    </ScalarVariable>
+    <ScalarVariable name="solver.step" valueReference="104" description="Internal integration step; communication steps must be multiples of it" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="s" start="0.0001"/>
+    </ScalarVariable>
+    <ScalarVariable name="initial_rpm" valueReference="105" description="Engine speed at the start (rigid-body motion at kinematically consistent speeds)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="rpm" start="1000"/>
+    </ScalarVariable>
+  </ModelVariables>
+  <ModelStructure>
+    <Outputs>
+      <Unknown index="3"/>
+      <Unknown index="4"/>
+      <Unknown index="5"/>
+      <Unknown index="6"/>
+      <Unknown index="7"/>
+      <Unknown index="8"/>
+      <Unknown index="9"/>
+      <Unknown index="10"/>
+      <Unknown index="11"/>
+      <Unknown index="12"/>
+      <Unknown index="13"/>
+      <Unknown index="14"/>
+      <Unknown index="15"/>
+    </Outputs>
+    <InitialUnknowns>
+      <Unknown index="3"/>
+      <Unknown index="4"/>
+      <Unknown index="5"/>
+      <Unknown index="6"/>
+      <Unknown index="7"/>
+      <Unknown index="8"/>
+      <Unknown index="9"/>
+      <Unknown index="10"/>
+      <Unknown index="11"/>
+      <Unknown index="12"/>
+      <Unknown index="13"/>
+      <Unknown index="14"/>
+      <Unknown index="15"/>
+    </InitialUnknowns>
+  </ModelStructure>
+</fmiModelDescription>

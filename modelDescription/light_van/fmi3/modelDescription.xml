@@ -1,0 +1,207 @@
+<?xml version="1.0" encoding="UTF-8"?>
+<fmiModelDescription fmiVersion="3.0" modelName="light_van" instantiationToken="{c1bf4ec0-c69b-2099-47be-0b371545c0fc}" description="Light FWD van (Renault Master class), 1st gear, one-piece left and two-piece right drive shaft with Hooke&apos;s joints" generationTool="Driveline fmu-build 0.1.0" variableNamingConvention="structured">
+  <CoSimulation modelIdentifier="Driveline" canHandleVariableCommunicationStepSize="true" canGetAndSetFMUState="true" canSerializeFMUState="true" providesDirectionalDerivatives="false" providesAdjointDerivatives="false" canBeInstantiatedOnlyOncePerProcess="false" maxOutputDerivativeOrder="0" hasEventMode="false" providesIntermediateUpdate="false" canReturnEarlyAfterIntermediateUpdate="false"/>
+  <UnitDefinitions>
+    <Unit name="s">
+      <BaseUnit s="1"/>
+    </Unit>
+    <Unit name="N.m">
+      <BaseUnit kg="1" m="2" s="-2"/>
+    </Unit>
+    <Unit name="N">
+      <BaseUnit kg="1" m="1" s="-2"/>
+    </Unit>
+    <Unit name="rad/s">
+      <BaseUnit s="-1" rad="1"/>
+      <DisplayUnit name="rpm" factor="9.549296585513721"/>
+    </Unit>
+    <Unit name="m/s">
+      <BaseUnit m="1" s="-1"/>
+      <DisplayUnit name="km/h" factor="3.6"/>
+    </Unit>
+    <Unit name="rad">
+      <BaseUnit rad="1"/>
+      <DisplayUnit name="deg" factor="57.29577951308232"/>
+    </Unit>
+    <Unit name="rpm">
+      <BaseUnit s="-1" rad="1" factor="0.10471975511965977"/>
+    </Unit>
+    <Unit name="m">
+      <BaseUnit m="1"/>
+    </Unit>
+    <Unit name="kg">
+      <BaseUnit kg="1"/>
+    </Unit>
+    <Unit name="kg.m2">
+      <BaseUnit kg="1" m="2"/>
+    </Unit>
+    <Unit name="N.m/rad">
+      <BaseUnit kg="1" m="2" s="-2" rad="-1"/>
+    </Unit>
+    <Unit name="N.m.s/rad">
+      <BaseUnit kg="1" m="2" s="-1" rad="-1"/>
+    </Unit>
+    <Unit name="N/m">
+      <BaseUnit kg="1" s="-2"/>
+    </Unit>
+    <Unit name="N.s/m">
+      <BaseUnit kg="1" s="-1"/>
+    </Unit>
+    <Unit name="N.s2/m2">
+      <BaseUnit kg="1" m="-1"/>
+    </Unit>
+    <Unit name="s/rad">
+      <BaseUnit s="1" rad="-1"/>
+    </Unit>
+    <Unit name="Pa">
+      <BaseUnit kg="1" m="-1" s="-2"/>
+    </Unit>
+    <Unit name="kg/m3">
+      <BaseUnit kg="1" m="-3"/>
+    </Unit>
+  </UnitDefinitions>
+  <LogCategories>
+    <Category name="logStatusWarning" description="Warnings"/>
+    <Category name="logStatusDiscard" description="Steps that could not be completed"/>
+    <Category name="logStatusError" description="Errors: bad input, wrong call sequence, invalid parameters"/>
+    <Category name="logStatusFatal" description="Internal errors"/>
+    <Category name="logAll" description="Debug messages"/>
+  </LogCategories>
+  <DefaultExperiment startTime="0" stopTime="1" stepSize="0.001"/>
+  <ModelVariables>
+    <Float64 name="time" valueReference="0" description="Simulation time" causality="independent" variability="continuous" unit="s"/>
+    <Float64 name="engine_torque" valueReference="1" description="Engine torque acting on node &apos;flywheel&apos;" causality="input" variability="continuous" unit="N.m" start="0"/>
+    <Float64 name="flywheel.speed" valueReference="2" description="Angular speed of node &apos;flywheel&apos;" causality="output" variability="continuous" initial="calculated" unit="rad/s" displayUnit="rpm"/>
+    <Float64 name="clutch_hub.speed" valueReference="3" description="Angular speed of node &apos;clutch_hub&apos;" causality="output" variability="continuous" initial="calculated" unit="rad/s" displayUnit="rpm"/>
+    <Float64 name="primary_shaft.speed" valueReference="4" description="Angular speed of node &apos;primary_shaft&apos;" causality="output" variability="continuous" initial="calculated" unit="rad/s" displayUnit="rpm"/>
+    <Float64 name="secondary_shaft.speed" valueReference="5" description="Angular speed of node &apos;secondary_shaft&apos;" causality="output" variability="continuous" initial="calculated" unit="rad/s" displayUnit="rpm"/>
+    <Float64 name="gear3_pinion.speed" valueReference="6" description="Angular speed of node &apos;gear3_pinion&apos;" causality="output" variability="continuous" initial="calculated" unit="rad/s" displayUnit="rpm"/>
+    <Float64 name="crown.speed" valueReference="7" description="Angular speed of node &apos;crown&apos;" causality="output" variability="continuous" initial="calculated" unit="rad/s" displayUnit="rpm"/>
+    <Float64 name="wheel_left.speed" valueReference="8" description="Angular speed of node &apos;wheel_left&apos;" causality="output" variability="continuous" initial="calculated" unit="rad/s" displayUnit="rpm"/>
+    <Float64 name="wheel_right.speed" valueReference="9" description="Angular speed of node &apos;wheel_right&apos;" causality="output" variability="continuous" initial="calculated" unit="rad/s" displayUnit="rpm"/>
+    <Float64 name="vehicle.velocity" valueReference="10" description="Velocity of node &apos;vehicle&apos;" causality="output" variability="continuous" initial="calculated" unit="m/s" displayUnit="km/h"/>
+    <Float64 name="flywheel.angle" valueReference="11" description="Angle of the input node &apos;flywheel&apos; (crank angle)" causality="output" variability="continuous" initial="calculated" unit="rad" displayUnit="deg"/>
+    <Float64 name="clutch.torque" valueReference="12" description="Torque transmitted by element &apos;clutch&apos;" causality="output" variability="continuous" initial="calculated" unit="N.m"/>
+    <Float64 name="driveshaft_left.torque" valueReference="13" description="Torque transmitted by element &apos;driveshaft_left&apos;" causality="output" variability="continuous" initial="calculated" unit="N.m"/>
+    <Float64 name="driveshaft_right.torque" valueReference="14" description="Torque transmitted by element &apos;driveshaft_right&apos;" causality="output" variability="continuous" initial="calculated" unit="N.m"/>
+    <Float64 name="flywheel.inertia" valueReference="15" description="Own inertia of node &apos;flywheel&apos;" causality="parameter" variability="fixed" initial="exact" unit="kg.m2" start="0.25"/>
+    <Float64 name="clutch_hub.inertia" valueReference="16" description="Own inertia of node &apos;clutch_hub&apos;" causality="parameter" variability="fixed" initial="exact" unit="kg.m2" start="0.0025"/>
+    <Float64 name="primary_shaft.inertia" valueReference="17" description="Own inertia of node &apos;primary_shaft&apos;" causality="parameter" variability="fixed" initial="exact" unit="kg.m2" start="0.003"/>
+    <Float64 name="secondary_shaft.inertia" valueReference="18" description="Own inertia of node &apos;secondary_shaft&apos;" causality="parameter" variability="fixed" initial="exact" unit="kg.m2" start="0.005"/>
+    <Float64 name="gear1_wheel.inertia" valueReference="19" description="Own inertia of node &apos;gear1_wheel&apos;" causality="parameter" variability="fixed" initial="exact" unit="kg.m2" start="0.0025"/>
+    <Float64 name="gear3_pinion.inertia" valueReference="20" description="Own inertia of node &apos;gear3_pinion&apos;" causality="parameter" variability="fixed" initial="exact" unit="kg.m2" start="0.00035"/>
+    <Float64 name="crown.inertia" valueReference="21" description="Own inertia of node &apos;crown&apos;" causality="parameter" variability="fixed" initial="exact" unit="kg.m2" start="0.07"/>
+    <Float64 name="side_left.inertia" valueReference="22" description="Own inertia of node &apos;side_left&apos;" causality="parameter" variability="fixed" initial="exact" unit="kg.m2" start="0.003"/>
+    <Float64 name="side_right.inertia" valueReference="23" description="Own inertia of node &apos;side_right&apos;" causality="parameter" variability="fixed" initial="exact" unit="kg.m2" start="0.0015"/>
+    <Float64 name="shaft_left_in.inertia" valueReference="24" description="Own inertia of node &apos;shaft_left_in&apos;" causality="parameter" variability="fixed" initial="exact" unit="kg.m2" start="0.0005"/>
+    <Float64 name="shaft_left_out.inertia" valueReference="25" description="Own inertia of node &apos;shaft_left_out&apos;" causality="parameter" variability="fixed" initial="exact" unit="kg.m2" start="0.0008"/>
+    <Float64 name="intermediate_in.inertia" valueReference="26" description="Own inertia of node &apos;intermediate_in&apos;" causality="parameter" variability="fixed" initial="exact" unit="kg.m2" start="0.001"/>
+    <Float64 name="intermediate_out.inertia" valueReference="27" description="Own inertia of node &apos;intermediate_out&apos;" causality="parameter" variability="fixed" initial="exact" unit="kg.m2" start="0.001"/>
+    <Float64 name="shaft_right_in.inertia" valueReference="28" description="Own inertia of node &apos;shaft_right_in&apos;" causality="parameter" variability="fixed" initial="exact" unit="kg.m2" start="0.001"/>
+    <Float64 name="shaft_right_out.inertia" valueReference="29" description="Own inertia of node &apos;shaft_right_out&apos;" causality="parameter" variability="fixed" initial="exact" unit="kg.m2" start="0.0008"/>
+    <Float64 name="wheel_left.inertia" valueReference="30" description="Own inertia of node &apos;wheel_left&apos;" causality="parameter" variability="fixed" initial="exact" unit="kg.m2" start="1.4"/>
+    <Float64 name="wheel_right.inertia" valueReference="31" description="Own inertia of node &apos;wheel_right&apos;" causality="parameter" variability="fixed" initial="exact" unit="kg.m2" start="1.4"/>
+    <Float64 name="front_left.mass" valueReference="32" description="Own mass of node &apos;front_left&apos;" causality="parameter" variability="fixed" initial="exact" unit="kg" start="50"/>
+    <Float64 name="front_right.mass" valueReference="33" description="Own mass of node &apos;front_right&apos;" causality="parameter" variability="fixed" initial="exact" unit="kg" start="50"/>
+    <Float64 name="vehicle.mass" valueReference="34" description="Own mass of node &apos;vehicle&apos;" causality="parameter" variability="fixed" initial="exact" unit="kg" start="2800"/>
+    <Float64 name="clutch.coast[1].hysteresis" valueReference="35" description="Field &apos;coast[1].hysteresis&apos; of clutch_damper &apos;clutch&apos;" causality="parameter" variability="fixed" initial="exact" unit="N.m" start="3"/>
+    <Float64 name="clutch.coast[1].stiffness" valueReference="36" description="Field &apos;coast[1].stiffness&apos; of clutch_damper &apos;clutch&apos;" causality="parameter" variability="fixed" initial="exact" unit="N.m/rad" start="30"/>
+    <Float64 name="clutch.coast[1].until" valueReference="37" description="Field &apos;coast[1].until&apos; of clutch_damper &apos;clutch&apos;" causality="parameter" variability="fixed" initial="exact" unit="rad" displayUnit="deg" start="0.0524"/>
+    <Float64 name="clutch.coast[2].hysteresis" valueReference="38" description="Field &apos;coast[2].hysteresis&apos; of clutch_damper &apos;clutch&apos;" causality="parameter" variability="fixed" initial="exact" unit="N.m" start="14"/>
+    <Float64 name="clutch.coast[2].stiffness" valueReference="39" description="Field &apos;coast[2].stiffness&apos; of clutch_damper &apos;clutch&apos;" causality="parameter" variability="fixed" initial="exact" unit="N.m/rad" start="700"/>
+    <Float64 name="clutch.coast[2].until" valueReference="40" description="Field &apos;coast[2].until&apos; of clutch_damper &apos;clutch&apos;" causality="parameter" variability="fixed" initial="exact" unit="rad" displayUnit="deg" start="0.2443"/>
+    <Float64 name="clutch.coast[3].hysteresis" valueReference="41" description="Field &apos;coast[3].hysteresis&apos; of clutch_damper &apos;clutch&apos;" causality="parameter" variability="fixed" initial="exact" unit="N.m" start="14"/>
+    <Float64 name="clutch.coast[3].stiffness" valueReference="42" description="Field &apos;coast[3].stiffness&apos; of clutch_damper &apos;clutch&apos;" causality="parameter" variability="fixed" initial="exact" unit="N.m/rad" start="30000"/>
+    <Float64 name="clutch.coast[3].until" valueReference="43" description="Field &apos;coast[3].until&apos; of clutch_damper &apos;clutch&apos;" causality="parameter" variability="fixed" initial="exact" unit="rad" displayUnit="deg" start="0.27"/>
+    <Float64 name="clutch.drive[1].hysteresis" valueReference="44" description="Field &apos;drive[1].hysteresis&apos; of clutch_damper &apos;clutch&apos;" causality="parameter" variability="fixed" initial="exact" unit="N.m" start="3"/>
+    <Float64 name="clutch.drive[1].stiffness" valueReference="45" description="Field &apos;drive[1].stiffness&apos; of clutch_damper &apos;clutch&apos;" causality="parameter" variability="fixed" initial="exact" unit="N.m/rad" start="30"/>
+    <Float64 name="clutch.drive[1].until" valueReference="46" description="Field &apos;drive[1].until&apos; of clutch_damper &apos;clutch&apos;" causality="parameter" variability="fixed" initial="exact" unit="rad" displayUnit="deg" start="0.0698"/>
+    <Float64 name="clutch.drive[2].hysteresis" valueReference="47" description="Field &apos;drive[2].hysteresis&apos; of clutch_damper &apos;clutch&apos;" causality="parameter" variability="fixed" initial="exact" unit="N.m" start="18"/>
+    <Float64 name="clutch.drive[2].stiffness" valueReference="48" description="Field &apos;drive[2].stiffness&apos; of clutch_damper &apos;clutch&apos;" causality="parameter" variability="fixed" initial="exact" unit="N.m/rad" start="1000"/>
+    <Float64 name="clutch.drive[2].until" valueReference="49" description="Field &apos;drive[2].until&apos; of clutch_damper &apos;clutch&apos;" causality="parameter" variability="fixed" initial="exact" unit="rad" displayUnit="deg" start="0.3142"/>
+    <Float64 name="clutch.drive[3].hysteresis" valueReference="50" description="Field &apos;drive[3].hysteresis&apos; of clutch_damper &apos;clutch&apos;" causality="parameter" variability="fixed" initial="exact" unit="N.m" start="18"/>
+    <Float64 name="clutch.drive[3].stiffness" valueReference="51" description="Field &apos;drive[3].stiffness&apos; of clutch_damper &apos;clutch&apos;" causality="parameter" variability="fixed" initial="exact" unit="N.m/rad" start="30000"/>
+    <Float64 name="clutch.drive[3].until" valueReference="52" description="Field &apos;drive[3].until&apos; of clutch_damper &apos;clutch&apos;" causality="parameter" variability="fixed" initial="exact" unit="rad" displayUnit="deg" start="0.34"/>
+    <Float64 name="clutch.preload_coast" valueReference="53" description="Field &apos;preload_coast&apos; of clutch_damper &apos;clutch&apos;" causality="parameter" variability="fixed" initial="exact" unit="N.m" start="5"/>
+    <Float64 name="clutch.preload_drive" valueReference="54" description="Field &apos;preload_drive&apos; of clutch_damper &apos;clutch&apos;" causality="parameter" variability="fixed" initial="exact" unit="N.m" start="6"/>
+    <Float64 name="clutch.smoothing" valueReference="55" description="Field &apos;smoothing&apos; of clutch_damper &apos;clutch&apos;" causality="parameter" variability="fixed" initial="exact" unit="s/rad" start="100"/>
+    <Float64 name="input_shaft.density" valueReference="56" description="Field &apos;density&apos; of shaft &apos;input_shaft&apos;" causality="parameter" variability="fixed" initial="exact" unit="kg/m3" start="7850"/>
+    <Float64 name="input_shaft.diameter" valueReference="57" description="Field &apos;diameter&apos; of shaft &apos;input_shaft&apos;" causality="parameter" variability="fixed" initial="exact" unit="m" start="0.027"/>
+    <Float64 name="input_shaft.length" valueReference="58" description="Field &apos;length&apos; of shaft &apos;input_shaft&apos;" causality="parameter" variability="fixed" initial="exact" unit="m" start="0.17"/>
+    <Float64 name="input_shaft.shear_modulus" valueReference="59" description="Field &apos;shear_modulus&apos; of shaft &apos;input_shaft&apos;" causality="parameter" variability="fixed" initial="exact" unit="Pa" start="80000000000"/>
+    <Float64 name="mesh1.backlash" valueReference="60" description="Field &apos;backlash&apos; of gear_mesh &apos;mesh1&apos;" causality="parameter" variability="fixed" initial="exact" unit="m" start="0.00012"/>
+    <Float64 name="mesh1.damping" valueReference="61" description="Field &apos;damping&apos; of gear_mesh &apos;mesh1&apos;" causality="parameter" variability="fixed" initial="exact" unit="N.s/m" start="2000"/>
+    <Float64 name="mesh1.radii[1]" valueReference="62" description="Field &apos;radii[1]&apos; of gear_mesh &apos;mesh1&apos;" causality="parameter" variability="fixed" initial="exact" unit="m" start="0.015865"/>
+    <Float64 name="mesh1.radii[2]" valueReference="63" description="Field &apos;radii[2]&apos; of gear_mesh &apos;mesh1&apos;" causality="parameter" variability="fixed" initial="exact" unit="m" start="0.059135"/>
+    <Float64 name="mesh1.stiffness" valueReference="64" description="Field &apos;stiffness&apos; of gear_mesh &apos;mesh1&apos;" causality="parameter" variability="fixed" initial="exact" unit="N/m" start="350000000"/>
+    <Float64 name="mesh3.backlash" valueReference="65" description="Field &apos;backlash&apos; of gear_mesh &apos;mesh3&apos;" causality="parameter" variability="fixed" initial="exact" unit="m" start="0.00012"/>
+    <Float64 name="mesh3.damping" valueReference="66" description="Field &apos;damping&apos; of gear_mesh &apos;mesh3&apos;" causality="parameter" variability="fixed" initial="exact" unit="N.s/m" start="1000"/>
+    <Float64 name="mesh3.radii[1]" valueReference="67" description="Field &apos;radii[1]&apos; of gear_mesh &apos;mesh3&apos;" causality="parameter" variability="fixed" initial="exact" unit="m" start="0.031154"/>
+    <Float64 name="mesh3.radii[2]" valueReference="68" description="Field &apos;radii[2]&apos; of gear_mesh &apos;mesh3&apos;" causality="parameter" variability="fixed" initial="exact" unit="m" start="0.043846"/>
+    <Float64 name="mesh3.stiffness" valueReference="69" description="Field &apos;stiffness&apos; of gear_mesh &apos;mesh3&apos;" causality="parameter" variability="fixed" initial="exact" unit="N/m" start="350000000"/>
+    <Float64 name="drag3.constant" valueReference="70" description="Field &apos;constant&apos; of drag &apos;drag3&apos;" causality="parameter" variability="fixed" initial="exact" unit="N.m" start="0.08"/>
+    <Float64 name="drag3.viscous" valueReference="71" description="Field &apos;viscous&apos; of drag &apos;drag3&apos;" causality="parameter" variability="fixed" initial="exact" unit="N.m.s/rad" start="0.0003"/>
+    <Float64 name="final_drive.backlash" valueReference="72" description="Field &apos;backlash&apos; of gear_mesh &apos;final_drive&apos;" causality="parameter" variability="fixed" initial="exact" unit="m" start="0.00016"/>
+    <Float64 name="final_drive.damping" valueReference="73" description="Field &apos;damping&apos; of gear_mesh &apos;final_drive&apos;" causality="parameter" variability="fixed" initial="exact" unit="N.s/m" start="3000"/>
+    <Float64 name="final_drive.radii[1]" valueReference="74" description="Field &apos;radii[1]&apos; of gear_mesh &apos;final_drive&apos;" causality="parameter" variability="fixed" initial="exact" unit="m" start="0.03"/>
+    <Float64 name="final_drive.radii[2]" valueReference="75" description="Field &apos;radii[2]&apos; of gear_mesh &apos;final_drive&apos;" causality="parameter" variability="fixed" initial="exact" unit="m" start="0.130714"/>
+    <Float64 name="final_drive.stiffness" valueReference="76" description="Field &apos;stiffness&apos; of gear_mesh &apos;final_drive&apos;" causality="parameter" variability="fixed" initial="exact" unit="N/m" start="400000000"/>
+    <Float64 name="tripod_left.stiffness" valueReference="77" description="Field &apos;stiffness&apos; of spring &apos;tripod_left&apos;" causality="parameter" variability="fixed" initial="exact" unit="N.m/rad" start="60000"/>
+    <Float64 name="driveshaft_left.density" valueReference="78" description="Field &apos;density&apos; of shaft &apos;driveshaft_left&apos;" causality="parameter" variability="fixed" initial="exact" unit="kg/m3" start="7850"/>
+    <Float64 name="driveshaft_left.diameter" valueReference="79" description="Field &apos;diameter&apos; of shaft &apos;driveshaft_left&apos;" causality="parameter" variability="fixed" initial="exact" unit="m" start="0.032"/>
+    <Float64 name="driveshaft_left.length" valueReference="80" description="Field &apos;length&apos; of shaft &apos;driveshaft_left&apos;" causality="parameter" variability="fixed" initial="exact" unit="m" start="0.55"/>
+    <Float64 name="driveshaft_left.shear_modulus" valueReference="81" description="Field &apos;shear_modulus&apos; of shaft &apos;driveshaft_left&apos;" causality="parameter" variability="fixed" initial="exact" unit="Pa" start="80000000000"/>
+    <Float64 name="cv_left.stiffness" valueReference="82" description="Field &apos;stiffness&apos; of spring &apos;cv_left&apos;" causality="parameter" variability="fixed" initial="exact" unit="N.m/rad" start="80000"/>
+    <Float64 name="hooke_right_inner.stiffness" valueReference="83" description="Field &apos;stiffness&apos; of spring &apos;hooke_right_inner&apos;" causality="parameter" variability="fixed" initial="exact" unit="N.m/rad" start="50000"/>
+    <Float64 name="intermediate_shaft.density" valueReference="84" description="Field &apos;density&apos; of shaft &apos;intermediate_shaft&apos;" causality="parameter" variability="fixed" initial="exact" unit="kg/m3" start="7850"/>
+    <Float64 name="intermediate_shaft.diameter" valueReference="85" description="Field &apos;diameter&apos; of shaft &apos;intermediate_shaft&apos;" causality="parameter" variability="fixed" initial="exact" unit="m" start="0.036"/>
+    <Float64 name="intermediate_shaft.length" valueReference="86" description="Field &apos;length&apos; of shaft &apos;intermediate_shaft&apos;" causality="parameter" variability="fixed" initial="exact" unit="m" start="0.45"/>
+    <Float64 name="intermediate_shaft.shear_modulus" valueReference="87" description="Field &apos;shear_modulus&apos; of shaft &apos;intermediate_shaft&apos;" causality="parameter" variability="fixed" initial="exact" unit="Pa" start="80000000000"/>
+    <Float64 name="hooke_right_middle.stiffness" valueReference="88" description="Field &apos;stiffness&apos; of spring &apos;hooke_right_middle&apos;" causality="parameter" variability="fixed" initial="exact" unit="N.m/rad" start="50000"/>
+    <Float64 name="driveshaft_right.density" valueReference="89" description="Field &apos;density&apos; of shaft &apos;driveshaft_right&apos;" causality="parameter" variability="fixed" initial="exact" unit="kg/m3" start="7850"/>
+    <Float64 name="driveshaft_right.diameter" valueReference="90" description="Field &apos;diameter&apos; of shaft &apos;driveshaft_right&apos;" causality="parameter" variability="fixed" initial="exact" unit="m" start="0.032"/>
+    <Float64 name="driveshaft_right.length" valueReference="91" description="Field &apos;length&apos; of shaft &apos;driveshaft_right&apos;" causality="parameter" variability="fixed" initial="exact" unit="m" start="0.5"/>
+    <Float64 name="driveshaft_right.shear_modulus" valueReference="92" description="Field &apos;shear_modulus&apos; of shaft &apos;driveshaft_right&apos;" causality="parameter" variability="fixed" initial="exact" unit="Pa" start="80000000000"/>
+    <Float64 name="cv_right.stiffness" valueReference="93" description="Field &apos;stiffness&apos; of spring &apos;cv_right&apos;" causality="parameter" variability="fixed" initial="exact" unit="N.m/rad" start="80000"/>
+    <Float64 name="tyre_left.radius" valueReference="94" description="Field &apos;radius&apos; of tyre &apos;tyre_left&apos;" causality="parameter" variability="fixed" initial="exact" unit="m" start="0.335"/>
+    <Float64 name="tyre_left.stiffness" valueReference="95" description="Field &apos;stiffness&apos; of tyre &apos;tyre_left&apos;" causality="parameter" variability="fixed" initial="exact" unit="N/m" start="350000"/>
+    <Float64 name="tyre_right.radius" valueReference="96" description="Field &apos;radius&apos; of tyre &apos;tyre_right&apos;" causality="parameter" variability="fixed" initial="exact" unit="m" start="0.335"/>
+    <Float64 name="tyre_right.stiffness" valueReference="97" description="Field &apos;stiffness&apos; of tyre &apos;tyre_right&apos;" causality="parameter" variability="fixed" initial="exact" unit="N/m" start="350000"/>
+    <Float64 name="suspension_left.stiffness" valueReference="98" description="Field &apos;stiffness&apos; of translational_spring &apos;suspension_left&apos;" causality="parameter" variability="fixed" initial="exact" unit="N/m" start="2500000"/>
+    <Float64 name="suspension_right.stiffness" valueReference="99" description="Field &apos;stiffness&apos; of translational_spring &apos;suspension_right&apos;" causality="parameter" variability="fixed" initial="exact" unit="N/m" start="2500000"/>
+    <Float64 name="road_load[1].rolling" valueReference="100" description="Field &apos;rolling&apos; of the road load on node &apos;vehicle&apos;" causality="parameter" variability="fixed" initial="exact" unit="N" start="285"/>
+    <Float64 name="road_load[1].aero" valueReference="101" description="Field &apos;aero&apos; of the road load on node &apos;vehicle&apos;" causality="parameter" variability="fixed" initial="exact" unit="N.s2/m2" start="0.96"/>
+    <Float64 name="solver.modal_damping" valueReference="102" description="Damping ratio on every elastic mode (rigid-body modes undamped)" causality="parameter" variability="fixed" initial="exact" start="0.06"/>
+    <Int32 name="solver.modes" valueReference="103" description="Number of retained modes (pseudo-modal solver)" causality="parameter" variability="fixed" initial="exact" start="20"/>
+    <Float64 name="solver.step" valueReference="104" description="Internal integration step; communication steps must be multiples of it" causality="parameter" variability="fixed" initial="exact" unit="s" start="0.0001"/>
+    <Float64 name="initial_rpm" valueReference="105" description="Engine speed at the start (rigid-body motion at kinematically consistent speeds)" causality="parameter" variability="fixed" initial="exact" unit="rpm" start="1000"/>
+  </ModelVariables>
+  <ModelStructure>
+    <Output valueReference="2"/>
+    <Output valueReference="3"/>
+    <Output valueReference="4"/>
+    <Output valueReference="5"/>
+    <Output valueReference="6"/>
+    <Output valueReference="7"/>
+    <Output valueReference="8"/>
+    <Output valueReference="9"/>
+    <Output valueReference="10"/>
+    <Output valueReference="11"/>
+    <Output valueReference="12"/>
+    <Output valueReference="13"/>
+    <Output valueReference="14"/>
+    <InitialUnknown valueReference="2"/>
+    <InitialUnknown valueReference="3"/>
+    <InitialUnknown valueReference="4"/>
+    <InitialUnknown valueReference="5"/>
+    <InitialUnknown valueReference="6"/>
+    <InitialUnknown valueReference="7"/>
+    <InitialUnknown valueReference="8"/>
+    <InitialUnknown valueReference="9"/>
+    <InitialUnknown valueReference="10"/>
+    <InitialUnknown valueReference="11"/>
+    <InitialUnknown valueReference="12"/>
+    <InitialUnknown valueReference="13"/>
+    <InitialUnknown valueReference="14"/>
+  </ModelStructure>
+</fmiModelDescription>
