@@ -10,3 +10,4 @@ pub mod fmi;
 pub mod laws;
 pub mod modal;
 pub mod model;
+pub mod transient;
