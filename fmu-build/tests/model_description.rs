@@ -62,7 +62,7 @@ fn xml_value_references_agree_with_the_table() {
                         }
                         for a in e.attributes() {
                             let a = a.unwrap();
-                            let value = String::from_utf8_lossy(&a.value).into_owned(); // names need no unescaping
+                            let value = a.value.to_string(); // names need no unescaping
                             match a.key.as_ref() {
                                 "name" => name = Some(value),
                                 "valueReference" => vr = Some(value.parse().unwrap()),
