@@ -1,0 +1,47 @@
+"""Shared fixtures: paths of the built FMUs and the CLI, a logger that records messages."""
+import ctypes
+import pathlib
+import shutil
+import subprocess
+
+import pytest
+
+ROOT = pathlib.Path(__file__).resolve().parents[2]
+FMU2 = ROOT / "target" / "fmu" / "fmi2" / "Driveline.fmu"
+FMU3 = ROOT / "target" / "fmu" / "fmi3" / "Driveline.fmu"
+CLI = ROOT / "target" / "release" / "driveline"
+MODEL = ROOT / "examples" / "compact_fwd_car.toml"
+
+
+def _require(path):
+    if not path.exists():
+        pytest.fail(f"{path} is missing: run tests/python/run.sh (it builds the FMUs and the CLI)")
+    return path
+
+
+@pytest.fixture(scope="session")
+def fmu2():
+    return str(_require(FMU2))
+
+
+@pytest.fixture(scope="session")
+def fmu3():
+    return str(_require(FMU3))
+
+
+@pytest.fixture(scope="session")
+def cli():
+    return str(_require(CLI))
+
+
+def run_cli(cli, scenario_text, tmp_path, model=MODEL):
+    """Runs `driveline transient` on a scenario text; returns the CSV as a dict of arrays."""
+    import numpy as np
+
+    scen = tmp_path / "scenario.toml"
+    scen.write_text(scenario_text)
+    out = tmp_path / "cli.csv"
+    subprocess.run([cli, "transient", str(model), "--scenario", str(scen), "--output", str(out)],
+                   check=True, capture_output=True)
+    data = np.genfromtxt(out, delimiter=",", names=True, deletechars="")
+    return data

@@ -1,0 +1,61 @@
+"""A small fmpy-based master used by the tests: instantiate with a recording logger, step."""
+import ctypes
+
+from fmpy import extract, read_model_description
+from fmpy.fmi2 import (FMU2Slave, fmi2CallbackAllocateMemoryTYPE, fmi2CallbackFreeMemoryTYPE,
+                       fmi2CallbackFunctions, fmi2CallbackLoggerTYPE)
+
+_libc = ctypes.CDLL(None)
+_libc.calloc.restype = ctypes.c_void_p
+_libc.calloc.argtypes = [ctypes.c_size_t, ctypes.c_size_t]
+_libc.free.argtypes = [ctypes.c_void_p]
+
+
+class Fmu2:
+    """One FMI 2 instance of an FMU with its log; `vr[name]` gives value references."""
+
+    def __init__(self, path, name="instance", unzipdir=None):
+        self.md = read_model_description(path)
+        self.vr = {v.name: v.valueReference for v in self.md.modelVariables}
+        self.unzipdir = unzipdir or extract(path)
+        self.messages = []
+
+        def log(env, instance, status, category, message):
+            self.messages.append((status, category.decode(), message.decode()))
+
+        self._log = fmi2CallbackLoggerTYPE(log)
+        self._alloc = fmi2CallbackAllocateMemoryTYPE(_libc.calloc)
+        self._free = fmi2CallbackFreeMemoryTYPE(_libc.free)
+        self.callbacks = fmi2CallbackFunctions(logger=self._log, allocateMemory=self._alloc,
+                                               freeMemory=self._free)
+        self.fmu = FMU2Slave(guid=self.md.guid, unzipDirectory=self.unzipdir,
+                             modelIdentifier=self.md.coSimulation.modelIdentifier,
+                             instanceName=name)
+        self.fmu.instantiate(callbacks=self.callbacks)
+
+    def start(self, start_values=None, torque=0.0):
+        self.fmu.setupExperiment(startTime=0.0)
+        for k, v in (start_values or {}).items():
+            if k == "solver.modes":
+                self.fmu.setInteger([self.vr[k]], [int(v)])
+            else:
+                self.fmu.setReal([self.vr[k]], [float(v)])
+        self.fmu.setReal([self.vr["engine_torque"]], [torque])
+        self.fmu.enterInitializationMode()
+        self.fmu.exitInitializationMode()
+
+    def get(self, *names):
+        return self.fmu.getReal([self.vr[n] for n in names])
+
+    def set(self, name, value):
+        self.fmu.setReal([self.vr[name]], [value])
+
+    def step(self, t, h):
+        self.fmu.doStep(currentCommunicationPoint=t, communicationStepSize=h)
+
+    def errors(self):
+        return [m for m in self.messages if m[0] >= 3]
+
+    def close(self):
+        self.fmu.terminate()
+        self.fmu.freeInstance()

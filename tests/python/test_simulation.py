@@ -1,0 +1,161 @@
+"""The FMU against the CLI, the modal analysis, and itself (state replay, two instances)."""
+import json
+import subprocess
+
+import numpy as np
+import pytest
+from fmpy import simulate_fmu
+
+from conftest import MODEL, run_cli
+from helpers import Fmu2
+
+CHANNELS = ["flywheel.speed", "wheel_left.speed", "vehicle.velocity", "clutch.torque",
+            "driveshaft_left.torque"]
+
+# Tip-in ramp: 6.2 N.m to 80 N.m between 0.05 and 0.10 s.
+RAMP = [[0.0, 6.2], [0.05, 6.2], [0.10, 80.0]]
+
+
+def scenario(duration, mean_torque, output_interval, orders=""):
+    return f"""format = "driveline-scenario/1"
+duration = {duration}
+step = 1.0e-4
+output_interval = {output_interval}
+initial_rpm = 2000.0
+solver = "pseudo-modal"
+modes = 20
+modal_damping = 0.06
+[excitation]
+node = "flywheel"
+mean_torque = {mean_torque}
+{orders}
+"""
+
+
+@pytest.mark.parametrize("version", ["fmi2", "fmi3"])
+@pytest.mark.parametrize("case", ["ramp_every_step", "constant_1ms"])
+def test_simulate_fmu_equals_cli(fmu2, fmu3, cli, tmp_path, version, case):
+    """With the torque piecewise constant on communication intervals the FMU is the CLI run:
+    the ramp is sampled at every internal step (communication step = internal step), the
+    constant torque is held over 1 ms communication steps (10 internal steps)."""
+    duration = 0.3
+    if case == "ramp_every_step":
+        table, h = RAMP, 1e-4
+        signal = np.array([(t, v) for t, v in RAMP] + [(duration + 1.0, 80.0)],
+                          dtype=[("time", float), ("engine_torque", float)])
+    else:
+        table, h = 40.0, 1e-3
+        signal = np.array([(0.0, 40.0), (duration + 1.0, 40.0)],
+                          dtype=[("time", float), ("engine_torque", float)])
+    ref = run_cli(cli, scenario(duration, table, h), tmp_path)
+    res = simulate_fmu(fmu2 if version == "fmi2" else fmu3, stop_time=duration, output_interval=h,
+                       input=signal, start_values={"initial_rpm": 2000.0}, output=CHANNELS)
+    n = min(len(res), len(ref))
+    assert n >= int(duration / h)
+    np.testing.assert_allclose(res["time"][:n], ref["time"][:n], rtol=0, atol=1e-12)
+    for c in CHANNELS:
+        scale = np.max(np.abs(ref[c][:n]))
+        err = np.max(np.abs(res[c][:n] - ref[c][:n])) / scale
+        assert err < 1e-9, f"{c}: relative deviation {err:.3e}"
+
+
+def modal_frequency(cli, model_path):
+    out = subprocess.run([cli, "modal", str(model_path), "--configuration", "clutch=drive2",
+                          "--json"], check=True, capture_output=True, text=True).stdout
+    modes = json.loads(out)["modes"]
+    return [m["frequency_hz"] for m in modes if m["frequency_hz"] > 0.01][0]
+
+
+def surging_frequency(fmu, start_values):
+    """Frequency of the flywheel-speed oscillation after a tip-in, from zero crossings of the
+    speed minus its quadratic trend."""
+    h = 1e-3
+    res = simulate_fmu(fmu, stop_time=2.0, output_interval=h, start_values=start_values,
+                       input=np.array([(0.0, 6.2), (0.05, 6.2), (0.10, 80.0), (5.0, 80.0)],
+                                      dtype=[("time", float), ("engine_torque", float)]),
+                       output=["flywheel.speed"])
+    t, w = res["time"], res["flywheel.speed"]
+    sel = t > 0.3
+    t, w = t[sel], w[sel]
+    w = w - np.polyval(np.polyfit(t, w, 2), t)
+    crossings = t[1:][np.sign(w[1:]) != np.sign(w[:-1])]
+    return (len(crossings) - 1) / (2.0 * (crossings[-1] - crossings[0]))
+
+
+@pytest.mark.parametrize("change", ["clutch", "mass"])
+def test_start_values_move_the_surging_frequency(fmu2, cli, tmp_path, change):
+    text = MODEL.read_text()
+    if change == "clutch":
+        name, value = "clutch.drive[2].stiffness", 1200.0
+        old = "{ until = 0.2793, stiffness = 600.0,"
+        new = "{ until = 0.2793, stiffness = 1200.0,"
+    else:
+        name, value = "vehicle.mass", 1800.0
+        old, new = "mass = 1200.0", "mass = 1800.0"
+    assert text.count(old) == 1
+    changed = tmp_path / "changed.toml"
+    changed.write_text(text.replace(old, new))
+    f_base_pred = modal_frequency(cli, MODEL)
+    f_new_pred = modal_frequency(cli, changed)
+    assert abs(f_new_pred / f_base_pred - 1) > 0.1, "the change must move the prediction"
+    f_base = surging_frequency(fmu2, {"initial_rpm": 2000.0})
+    f_new = surging_frequency(fmu2, {"initial_rpm": 2000.0, name: value})
+    assert abs(f_base / f_base_pred - 1) < 0.05, (f_base, f_base_pred)
+    assert abs(f_new / f_new_pred - 1) < 0.05, (f_new, f_new_pred)
+
+
+def run(inst, t0, steps, h=1e-3, torque=lambda t: 60.0):
+    out = []
+    t = t0
+    for k in range(steps):
+        inst.set("engine_torque", torque(t))
+        inst.step(t, h)
+        t = t0 + (k + 1) * h
+        out.append(inst.get(*CHANNELS))
+    return np.array(out), t
+
+
+def test_fmu_state_replays_bit_exactly(fmu2):
+    a = Fmu2(fmu2)
+    a.start({"initial_rpm": 1500.0}, torque=10.0)
+    _, t = run(a, 0.0, 100)
+    state = a.fmu.getFMUstate()
+    first, _ = run(a, t, 200)
+    a.fmu.setFMUstate(state)
+    second, _ = run(a, t, 200)
+    assert np.array_equal(first, second)
+    blob = a.fmu.serializeFMUstate(state)
+    a.fmu.freeFMUstate(state)
+    restored = a.fmu.deSerializeFMUstate(blob)
+    a.fmu.setFMUstate(restored)
+    third, _ = run(a, t, 200)
+    assert np.array_equal(first, third)
+    # A corrupted buffer is rejected with a message.
+    bad = bytearray(blob)
+    bad[len(bad) // 2] ^= 0x10
+    with pytest.raises(Exception):
+        a.fmu.deSerializeFMUstate(bytes(bad))
+    assert any("checksum" in m[2] for m in a.errors())
+    a.close()
+
+
+def test_two_instances_are_independent(fmu2):
+    solo = Fmu2(fmu2, "solo")
+    solo.start({"vehicle.mass": 1500.0})
+    expected, _ = run(solo, 0.0, 150)
+    solo.close()
+    a = Fmu2(fmu2, "a")
+    b = Fmu2(fmu2, "b", unzipdir=a.unzipdir)
+    a.start({"vehicle.mass": 1500.0})
+    b.start({"vehicle.mass": 900.0, "initial_rpm": 3000.0})
+    ra, rb = [], []
+    for k in range(150):
+        t = k * 1e-3
+        for inst, rec, tq in ((a, ra, 60.0), (b, rb, -20.0)):
+            inst.set("engine_torque", tq)
+            inst.step(t, 1e-3)
+            rec.append(inst.get(*CHANNELS))
+    assert np.array_equal(np.array(ra), expected)
+    assert not np.allclose(np.array(rb), expected)
+    a.close()
+    b.close()
