@@ -57,5 +57,7 @@ class Fmu2:
         return [m for m in self.messages if m[0] >= 3]
 
     def close(self):
-        self.fmu.terminate()
+        """Terminates (not allowed, and skipped, after an error) and frees the instance."""
+        if not self.errors():
+            self.fmu.terminate()
         self.fmu.freeInstance()
