@@ -82,7 +82,7 @@ mean_torque = {MEAN}
 """
     ref = run_cli(cli, text, tmp_path)
     errors = []
-    for h in (1e-3, 2.5e-4):
+    for h in (1e-3, 2e-4):  # multiples of the internal step
         t, w = couple(engine_fmu, fmu2, h, scheme)
         w_ref = np.interp(t, ref["time"], ref["flywheel.speed"])
         # Error of the speed fluctuation (mean speed removed would hide nothing: both share it).

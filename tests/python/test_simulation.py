@@ -116,12 +116,12 @@ def surging_frequency(fmu, start_values):
 def test_start_values_move_the_surging_frequency(fmu2, cli, tmp_path, change):
     text = MODEL.read_text()
     if change == "clutch":
-        name, value = "clutch.drive[2].stiffness", 1200.0
+        name, value = "clutch.drive[2].stiffness", 150.0
         old = "{ until = 0.2793, stiffness = 600.0,"
-        new = "{ until = 0.2793, stiffness = 1200.0,"
+        new = "{ until = 0.2793, stiffness = 150.0,"
     else:
-        name, value = "vehicle.mass", 1800.0
-        old, new = "mass = 1200.0", "mass = 1800.0"
+        name, value = "vehicle.mass", 400.0
+        old, new = "mass = 1200.0", "mass = 400.0"
     assert text.count(old) == 1
     changed = tmp_path / "changed.toml"
     changed.write_text(text.replace(old, new))
