@@ -78,11 +78,11 @@ pub enum SlaveError {
         /// The parameters whose values differ from the model file.
         changed: String,
         /// Validation error naming element and field.
-        source: crate::model::ModelError,
+        source: Box<crate::model::ModelError>,
     },
     /// The transient engine refused the model or failed.
     #[error("transient engine: {0}")]
-    Engine(#[from] TransientError),
+    Engine(Box<TransientError>),
     /// The communication point is not the slave's time.
     #[error("expected currentCommunicationPoint = {expected:.16} but was {actual:.16}")]
     TimeMismatch {
@@ -107,7 +107,7 @@ pub enum SlaveError {
         /// Time of the last completed internal step.
         time: f64,
         /// The engine error.
-        source: TransientError,
+        source: Box<TransientError>,
     },
     /// A null pointer where an array or handle is required.
     #[error("argument '{0}' is a null pointer")]
@@ -121,6 +121,12 @@ pub enum SlaveError {
     /// A serialized state that is not ours or is damaged.
     #[error("serialized FMU state rejected: {0}")]
     BadState(String),
+}
+
+impl From<TransientError> for SlaveError {
+    fn from(e: TransientError) -> SlaveError {
+        SlaveError::Engine(Box::new(e))
+    }
 }
 
 impl SlaveError {
@@ -364,7 +370,10 @@ impl Slave {
                     .map(|(v, x)| format!("{} = {x}", v.name))
                     .collect::<Vec<_>>()
                     .join(", ");
-                SlaveError::InvalidModel { changed, source }
+                SlaveError::InvalidModel {
+                    changed,
+                    source: Box::new(source),
+                }
             })?;
             let mut sim = Simulator::new(&model, self.options())?;
             sim.initialize(self.param_value(&Param::InitialRpm), self.values[1])?;
@@ -525,7 +534,10 @@ impl Slave {
         for _ in 0..n as u64 {
             if let Err(source) = engine.step(torque) {
                 let time = self.start_time + self.steps as f64 * internal;
-                return Err(SlaveError::StepFailed { time, source });
+                return Err(SlaveError::StepFailed {
+                    time,
+                    source: Box::new(source),
+                });
             }
             self.steps += 1;
         }
