@@ -25,6 +25,10 @@ fn run() -> Result<(), Box<dyn std::error::Error>> {
                 let mut files: Vec<PathBuf> = std::fs::read_dir(workspace.join("examples"))?
                     .filter_map(|e| e.ok().map(|e| e.path()))
                     .filter(|p| p.extension().is_some_and(|e| e == "toml"))
+                    .filter(|p| {
+                        std::fs::read_to_string(p)
+                            .is_ok_and(|t| t.contains("format = \"driveline-model/1\""))
+                    })
                     .collect();
                 files.sort();
                 for f in files {

@@ -16,6 +16,9 @@ fn examples() -> Vec<PathBuf> {
         .unwrap()
         .map(|e| e.unwrap().path())
         .filter(|p| p.extension().is_some_and(|e| e == "toml"))
+        .filter(|p| {
+            std::fs::read_to_string(p).is_ok_and(|t| t.contains("format = \"driveline-model/1\""))
+        })
         .collect();
     v.sort();
     v
