@@ -3,10 +3,12 @@
 //! Layers, each depending only on the ones above it (see the README's Architecture section):
 //! [`model`] (model file) -> [`assembly`] (DOFs, constraints, matrices) -> [`laws`] (constitutive
 //! laws) -> [`modal`] (eigenproblem per configuration) -> [`transient`] (time integration) and
-//! [`frequency`] (forced response, run-up, Campbell data); [`signal`] (IAS demodulation, order
-//! tracking, synthetic probe) stands on slices of samples.
+//! [`frequency`] (forced response, run-up, Campbell data) -> [`fmi`] (co-simulation slave and
+//! the FMI 2.0 / 3.0 C ABI of the `cdylib`); [`signal`] (IAS demodulation, order tracking,
+//! synthetic probe) stands on slices of samples.
 
 pub mod assembly;
+pub mod fmi;
 pub mod frequency;
 pub mod laws;
 pub mod modal;

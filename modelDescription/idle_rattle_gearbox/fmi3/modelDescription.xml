@@ -1,0 +1,130 @@
+<?xml version="1.0" encoding="UTF-8"?>
+<fmiModelDescription fmiVersion="3.0" modelName="idle_rattle_gearbox" instantiationToken="{93a065ad-7457-3c20-2bfc-1d23d6bbee1d}" description="Neutral two-shaft gearbox at idle: flywheel, clutch damper, input shaft pinions, two loose gears with backlash and drag, countershaft with drag to ground" generationTool="Driveline fmu-build 0.1.0" variableNamingConvention="structured">
+  <CoSimulation modelIdentifier="Driveline" canHandleVariableCommunicationStepSize="true" canGetAndSetFMUState="true" canSerializeFMUState="true" providesDirectionalDerivatives="false" providesAdjointDerivatives="false" canBeInstantiatedOnlyOncePerProcess="false" maxOutputDerivativeOrder="0" hasEventMode="false" providesIntermediateUpdate="false" canReturnEarlyAfterIntermediateUpdate="false"/>
+  <UnitDefinitions>
+    <Unit name="s">
+      <BaseUnit s="1"/>
+    </Unit>
+    <Unit name="N.m">
+      <BaseUnit kg="1" m="2" s="-2"/>
+    </Unit>
+    <Unit name="rad/s">
+      <BaseUnit s="-1" rad="1"/>
+      <DisplayUnit name="rpm" factor="9.549296585513721"/>
+    </Unit>
+    <Unit name="rad">
+      <BaseUnit rad="1"/>
+      <DisplayUnit name="deg" factor="57.29577951308232"/>
+    </Unit>
+    <Unit name="rpm">
+      <BaseUnit s="-1" rad="1" factor="0.10471975511965977"/>
+    </Unit>
+    <Unit name="m">
+      <BaseUnit m="1"/>
+    </Unit>
+    <Unit name="kg.m2">
+      <BaseUnit kg="1" m="2"/>
+    </Unit>
+    <Unit name="N.m/rad">
+      <BaseUnit kg="1" m="2" s="-2" rad="-1"/>
+    </Unit>
+    <Unit name="N.m.s/rad">
+      <BaseUnit kg="1" m="2" s="-1" rad="-1"/>
+    </Unit>
+    <Unit name="N/m">
+      <BaseUnit kg="1" s="-2"/>
+    </Unit>
+    <Unit name="N.s/m">
+      <BaseUnit kg="1" s="-1"/>
+    </Unit>
+    <Unit name="s/rad">
+      <BaseUnit s="1" rad="-1"/>
+    </Unit>
+  </UnitDefinitions>
+  <LogCategories>
+    <Category name="logStatusWarning" description="Warnings"/>
+    <Category name="logStatusDiscard" description="Steps that could not be completed"/>
+    <Category name="logStatusError" description="Errors: bad input, wrong call sequence, invalid parameters"/>
+    <Category name="logStatusFatal" description="Internal errors"/>
+    <Category name="logAll" description="Debug messages"/>
+  </LogCategories>
+  <DefaultExperiment startTime="0" stopTime="1" stepSize="0.001"/>
+  <ModelVariables>
+    <Float64 name="time" valueReference="0" description="Simulation time" causality="independent" variability="continuous" unit="s"/>
+    <Float64 name="engine_torque" valueReference="1" description="Engine torque acting on node &apos;flywheel&apos;" causality="input" variability="continuous" unit="N.m" start="0"/>
+    <Float64 name="flywheel.speed" valueReference="2" description="Angular speed of node &apos;flywheel&apos;" causality="output" variability="continuous" initial="calculated" unit="rad/s" displayUnit="rpm"/>
+    <Float64 name="clutch_hub.speed" valueReference="3" description="Angular speed of node &apos;clutch_hub&apos;" causality="output" variability="continuous" initial="calculated" unit="rad/s" displayUnit="rpm"/>
+    <Float64 name="input_shaft.speed" valueReference="4" description="Angular speed of node &apos;input_shaft&apos;" causality="output" variability="continuous" initial="calculated" unit="rad/s" displayUnit="rpm"/>
+    <Float64 name="idle_gear1.speed" valueReference="5" description="Angular speed of node &apos;idle_gear1&apos;" causality="output" variability="continuous" initial="calculated" unit="rad/s" displayUnit="rpm"/>
+    <Float64 name="idle_gear2.speed" valueReference="6" description="Angular speed of node &apos;idle_gear2&apos;" causality="output" variability="continuous" initial="calculated" unit="rad/s" displayUnit="rpm"/>
+    <Float64 name="countershaft.speed" valueReference="7" description="Angular speed of node &apos;countershaft&apos;" causality="output" variability="continuous" initial="calculated" unit="rad/s" displayUnit="rpm"/>
+    <Float64 name="flywheel.angle" valueReference="8" description="Angle of the input node &apos;flywheel&apos; (crank angle)" causality="output" variability="continuous" initial="calculated" unit="rad" displayUnit="deg"/>
+    <Float64 name="clutch.torque" valueReference="9" description="Torque transmitted by element &apos;clutch&apos;" causality="output" variability="continuous" initial="calculated" unit="N.m"/>
+    <Float64 name="mesh1.torque" valueReference="10" description="Torque transmitted by element &apos;mesh1&apos;" causality="output" variability="continuous" initial="calculated" unit="N.m"/>
+    <Float64 name="mesh2.torque" valueReference="11" description="Torque transmitted by element &apos;mesh2&apos;" causality="output" variability="continuous" initial="calculated" unit="N.m"/>
+    <Float64 name="flywheel.inertia" valueReference="12" description="Own inertia of node &apos;flywheel&apos;" causality="parameter" variability="fixed" initial="exact" unit="kg.m2" start="0.15"/>
+    <Float64 name="clutch_hub.inertia" valueReference="13" description="Own inertia of node &apos;clutch_hub&apos;" causality="parameter" variability="fixed" initial="exact" unit="kg.m2" start="0.0015"/>
+    <Float64 name="input_shaft.inertia" valueReference="14" description="Own inertia of node &apos;input_shaft&apos;" causality="parameter" variability="fixed" initial="exact" unit="kg.m2" start="0.002"/>
+    <Float64 name="idle_gear1.inertia" valueReference="15" description="Own inertia of node &apos;idle_gear1&apos;" causality="parameter" variability="fixed" initial="exact" unit="kg.m2" start="0.001"/>
+    <Float64 name="idle_gear2.inertia" valueReference="16" description="Own inertia of node &apos;idle_gear2&apos;" causality="parameter" variability="fixed" initial="exact" unit="kg.m2" start="0.0006"/>
+    <Float64 name="countershaft.inertia" valueReference="17" description="Own inertia of node &apos;countershaft&apos;" causality="parameter" variability="fixed" initial="exact" unit="kg.m2" start="0.003"/>
+    <Float64 name="clutch.coast[1].hysteresis" valueReference="18" description="Field &apos;coast[1].hysteresis&apos; of clutch_damper &apos;clutch&apos;" causality="parameter" variability="fixed" initial="exact" unit="N.m" start="2"/>
+    <Float64 name="clutch.coast[1].stiffness" valueReference="19" description="Field &apos;coast[1].stiffness&apos; of clutch_damper &apos;clutch&apos;" causality="parameter" variability="fixed" initial="exact" unit="N.m/rad" start="30"/>
+    <Float64 name="clutch.coast[1].until" valueReference="20" description="Field &apos;coast[1].until&apos; of clutch_damper &apos;clutch&apos;" causality="parameter" variability="fixed" initial="exact" unit="rad" displayUnit="deg" start="0.0349"/>
+    <Float64 name="clutch.coast[2].hysteresis" valueReference="21" description="Field &apos;coast[2].hysteresis&apos; of clutch_damper &apos;clutch&apos;" causality="parameter" variability="fixed" initial="exact" unit="N.m" start="8"/>
+    <Float64 name="clutch.coast[2].stiffness" valueReference="22" description="Field &apos;coast[2].stiffness&apos; of clutch_damper &apos;clutch&apos;" causality="parameter" variability="fixed" initial="exact" unit="N.m/rad" start="400"/>
+    <Float64 name="clutch.coast[2].until" valueReference="23" description="Field &apos;coast[2].until&apos; of clutch_damper &apos;clutch&apos;" causality="parameter" variability="fixed" initial="exact" unit="rad" displayUnit="deg" start="0.1396"/>
+    <Float64 name="clutch.drive[1].hysteresis" valueReference="24" description="Field &apos;drive[1].hysteresis&apos; of clutch_damper &apos;clutch&apos;" causality="parameter" variability="fixed" initial="exact" unit="N.m" start="2"/>
+    <Float64 name="clutch.drive[1].stiffness" valueReference="25" description="Field &apos;drive[1].stiffness&apos; of clutch_damper &apos;clutch&apos;" causality="parameter" variability="fixed" initial="exact" unit="N.m/rad" start="30"/>
+    <Float64 name="clutch.drive[1].until" valueReference="26" description="Field &apos;drive[1].until&apos; of clutch_damper &apos;clutch&apos;" causality="parameter" variability="fixed" initial="exact" unit="rad" displayUnit="deg" start="0.0524"/>
+    <Float64 name="clutch.drive[2].hysteresis" valueReference="27" description="Field &apos;drive[2].hysteresis&apos; of clutch_damper &apos;clutch&apos;" causality="parameter" variability="fixed" initial="exact" unit="N.m" start="12"/>
+    <Float64 name="clutch.drive[2].stiffness" valueReference="28" description="Field &apos;drive[2].stiffness&apos; of clutch_damper &apos;clutch&apos;" causality="parameter" variability="fixed" initial="exact" unit="N.m/rad" start="600"/>
+    <Float64 name="clutch.drive[2].until" valueReference="29" description="Field &apos;drive[2].until&apos; of clutch_damper &apos;clutch&apos;" causality="parameter" variability="fixed" initial="exact" unit="rad" displayUnit="deg" start="0.2793"/>
+    <Float64 name="clutch.preload_coast" valueReference="30" description="Field &apos;preload_coast&apos; of clutch_damper &apos;clutch&apos;" causality="parameter" variability="fixed" initial="exact" unit="N.m" start="0"/>
+    <Float64 name="clutch.preload_drive" valueReference="31" description="Field &apos;preload_drive&apos; of clutch_damper &apos;clutch&apos;" causality="parameter" variability="fixed" initial="exact" unit="N.m" start="0"/>
+    <Float64 name="clutch.smoothing" valueReference="32" description="Field &apos;smoothing&apos; of clutch_damper &apos;clutch&apos;" causality="parameter" variability="fixed" initial="exact" unit="s/rad" start="100"/>
+    <Float64 name="input_spline.stiffness" valueReference="33" description="Field &apos;stiffness&apos; of spring &apos;input_spline&apos;" causality="parameter" variability="fixed" initial="exact" unit="N.m/rad" start="16300"/>
+    <Float64 name="mesh1.backlash" valueReference="34" description="Field &apos;backlash&apos; of gear_mesh &apos;mesh1&apos;" causality="parameter" variability="fixed" initial="exact" unit="m" start="0.0001"/>
+    <Float64 name="mesh1.damping" valueReference="35" description="Field &apos;damping&apos; of gear_mesh &apos;mesh1&apos;" causality="parameter" variability="fixed" initial="exact" unit="N.s/m" start="1000"/>
+    <Float64 name="mesh1.radii[1]" valueReference="36" description="Field &apos;radii[1]&apos; of gear_mesh &apos;mesh1&apos;" causality="parameter" variability="fixed" initial="exact" unit="m" start="0.01452"/>
+    <Float64 name="mesh1.radii[2]" valueReference="37" description="Field &apos;radii[2]&apos; of gear_mesh &apos;mesh1&apos;" causality="parameter" variability="fixed" initial="exact" unit="m" start="0.05148"/>
+    <Float64 name="mesh1.stiffness" valueReference="38" description="Field &apos;stiffness&apos; of gear_mesh &apos;mesh1&apos;" causality="parameter" variability="fixed" initial="exact" unit="N/m" start="300000000"/>
+    <Float64 name="mesh2.backlash" valueReference="39" description="Field &apos;backlash&apos; of gear_mesh &apos;mesh2&apos;" causality="parameter" variability="fixed" initial="exact" unit="m" start="0.0001"/>
+    <Float64 name="mesh2.damping" valueReference="40" description="Field &apos;damping&apos; of gear_mesh &apos;mesh2&apos;" causality="parameter" variability="fixed" initial="exact" unit="N.s/m" start="1000"/>
+    <Float64 name="mesh2.radii[1]" valueReference="41" description="Field &apos;radii[1]&apos; of gear_mesh &apos;mesh2&apos;" causality="parameter" variability="fixed" initial="exact" unit="m" start="0.021639"/>
+    <Float64 name="mesh2.radii[2]" valueReference="42" description="Field &apos;radii[2]&apos; of gear_mesh &apos;mesh2&apos;" causality="parameter" variability="fixed" initial="exact" unit="m" start="0.044361"/>
+    <Float64 name="mesh2.stiffness" valueReference="43" description="Field &apos;stiffness&apos; of gear_mesh &apos;mesh2&apos;" causality="parameter" variability="fixed" initial="exact" unit="N/m" start="300000000"/>
+    <Float64 name="drag1.constant" valueReference="44" description="Field &apos;constant&apos; of drag &apos;drag1&apos;" causality="parameter" variability="fixed" initial="exact" unit="N.m" start="0.05"/>
+    <Float64 name="drag1.viscous" valueReference="45" description="Field &apos;viscous&apos; of drag &apos;drag1&apos;" causality="parameter" variability="fixed" initial="exact" unit="N.m.s/rad" start="0.0002"/>
+    <Float64 name="drag2.constant" valueReference="46" description="Field &apos;constant&apos; of drag &apos;drag2&apos;" causality="parameter" variability="fixed" initial="exact" unit="N.m" start="0.05"/>
+    <Float64 name="drag2.viscous" valueReference="47" description="Field &apos;viscous&apos; of drag &apos;drag2&apos;" causality="parameter" variability="fixed" initial="exact" unit="N.m.s/rad" start="0.0002"/>
+    <Float64 name="countershaft_bearings.constant" valueReference="48" description="Field &apos;constant&apos; of drag &apos;countershaft_bearings&apos;" causality="parameter" variability="fixed" initial="exact" unit="N.m" start="0.3"/>
+    <Float64 name="countershaft_bearings.viscous" valueReference="49" description="Field &apos;viscous&apos; of drag &apos;countershaft_bearings&apos;" causality="parameter" variability="fixed" initial="exact" unit="N.m.s/rad" start="0.005"/>
+    <Float64 name="solver.modal_damping" valueReference="50" description="Damping ratio on every elastic mode (rigid-body modes undamped)" causality="parameter" variability="fixed" initial="exact" start="0.06"/>
+    <Int32 name="solver.modes" valueReference="51" description="Number of retained modes (pseudo-modal solver)" causality="parameter" variability="fixed" initial="exact" start="20"/>
+    <Float64 name="solver.step" valueReference="52" description="Internal integration step; communication steps must be multiples of it" causality="parameter" variability="fixed" initial="exact" unit="s" start="0.0001"/>
+    <Float64 name="initial_rpm" valueReference="53" description="Engine speed at the start (rigid-body motion at kinematically consistent speeds)" causality="parameter" variability="fixed" initial="exact" unit="rpm" start="1000"/>
+  </ModelVariables>
+  <ModelStructure>
+    <Output valueReference="2"/>
+    <Output valueReference="3"/>
+    <Output valueReference="4"/>
+    <Output valueReference="5"/>
+    <Output valueReference="6"/>
+    <Output valueReference="7"/>
+    <Output valueReference="8"/>
+    <Output valueReference="9"/>
+    <Output valueReference="10"/>
+    <Output valueReference="11"/>
+    <InitialUnknown valueReference="2"/>
+    <InitialUnknown valueReference="3"/>
+    <InitialUnknown valueReference="4"/>
+    <InitialUnknown valueReference="5"/>
+    <InitialUnknown valueReference="6"/>
+    <InitialUnknown valueReference="7"/>
+    <InitialUnknown valueReference="8"/>
+    <InitialUnknown valueReference="9"/>
+    <InitialUnknown valueReference="10"/>
+    <InitialUnknown valueReference="11"/>
+  </ModelStructure>
+</fmiModelDescription>
