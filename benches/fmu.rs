@@ -1,24 +1,22 @@
 //! Cost of one fmi2DoStep through the C ABI (1 ms communication step = 10 internal steps of
-//! 1e-4 s, default model, 20 modes), against the same 10 native Simulator steps.
+//! 1e-4 s, default model, 20 modes), against the same 10 native Simulator steps. Both replay the
+//! same first second of simulated time (a fresh instance every 1000 steps, not timed), so the
+//! operating point does not drift with the number of iterations criterion chooses.
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use driveline::model::Model;
 use driveline::transient::{Simulator, SolverOptions};
-use std::ffi::{CString, c_char, c_int, c_uint, c_void};
+use fmu_build::import::{Fmu2, guid};
 use std::path::Path;
+use std::time::{Duration, Instant};
 
-type Instantiate = unsafe extern "C" fn(
-    *const c_char,
-    c_int,
-    *const c_char,
-    *const c_char,
-    *const [*const c_void; 5],
-    c_int,
-    c_int,
-) -> *mut c_void;
-type Simple = unsafe extern "C" fn(*mut c_void) -> c_int;
-type SetReal = unsafe extern "C" fn(*mut c_void, *const c_uint, usize, *const f64) -> c_int;
-type DoStep = unsafe extern "C" fn(*mut c_void, f64, f64, c_int) -> c_int;
+const RPM: f64 = 2000.0;
+const CYCLE: u64 = 1000;
+
+/// Engine torque at communication step `k`: 20 N·m mean with a 5 Hz swing of ±20 N·m.
+fn torque(k: u64) -> f64 {
+    20.0 + 20.0 * (2.0 * std::f64::consts::PI * 5.0 * (k % CYCLE) as f64 * 1e-3).sin()
+}
 
 fn bench(c: &mut Criterion) {
     let root = Path::new(env!("CARGO_MANIFEST_DIR"));
@@ -35,57 +33,54 @@ fn bench(c: &mut Criterion) {
         .unwrap()
         .extract(&dir)
         .unwrap();
-    let md = std::fs::read_to_string(dir.join("modelDescription.xml")).unwrap();
-    let guid = CString::new(
-        md.split("guid=\"")
-            .nth(1)
-            .unwrap()
-            .split('"')
-            .next()
-            .unwrap(),
-    )
-    .unwrap();
+    let guid = guid(&dir).unwrap();
     let model = Model::from_path(&model_path).unwrap();
     let table = fmu_build::variable_table(&model);
-    let torque_vr = table.by_name("engine_torque").unwrap().value_reference;
-
-    // SAFETY: our own library with the FMI 2 signatures declared above.
-    unsafe {
-        let lib = libloading::Library::new(dir.join("binaries/linux64/Driveline.so")).unwrap();
-        let instantiate: libloading::Symbol<Instantiate> = lib.get(b"fmi2Instantiate").unwrap();
-        let enter: libloading::Symbol<Simple> = lib.get(b"fmi2EnterInitializationMode").unwrap();
-        let exit: libloading::Symbol<Simple> = lib.get(b"fmi2ExitInitializationMode").unwrap();
-        let set: libloading::Symbol<SetReal> = lib.get(b"fmi2SetReal").unwrap();
-        let do_step: libloading::Symbol<DoStep> = lib.get(b"fmi2DoStep").unwrap();
-        let cb = [std::ptr::null(); 5];
-        let uri = CString::new(format!("file://{}/resources", dir.display())).unwrap();
-        let name = CString::new("bench").unwrap();
-        let inst = instantiate(name.as_ptr(), 1, guid.as_ptr(), uri.as_ptr(), &cb, 0, 0);
-        assert!(!inst.is_null());
-        assert_eq!(enter(inst), 0);
-        assert_eq!(exit(inst), 0);
-        let mut t = 0.0;
-        let mut k = 0u64;
-        c.bench_function("fmi2DoStep 1 ms (10 x 1e-4 s, 20 modes)", |b| {
-            b.iter(|| {
-                let torque = 60.0 + 20.0 * (k as f64 * 0.3).sin();
-                assert_eq!(set(inst, &torque_vr, 1, &torque), 0);
-                assert_eq!(do_step(inst, t, 1e-3, 1), 0);
-                k += 1;
-                t = k as f64 * 1e-3;
-            })
-        });
-    }
-    let mut sim = Simulator::new(&model, SolverOptions::default()).unwrap();
-    sim.initialize(1000.0, 0.0).unwrap();
-    let mut k = 0u64;
-    c.bench_function("native 10 x Simulator::step (1e-4 s, 20 modes)", |b| {
-        b.iter(|| {
-            let torque = 60.0 + 20.0 * (k as f64 * 0.3).sin();
-            for _ in 0..10 {
-                sim.step(torque).unwrap();
+    let vr = |n: &str| table.by_name(n).unwrap().value_reference;
+    let fresh_fmu = || {
+        let mut f = Fmu2::instantiate(&dir, "Driveline", &guid).unwrap();
+        f.set_real(vr("initial_rpm"), RPM).unwrap();
+        f.set_real(vr("engine_torque"), torque(0)).unwrap();
+        f.initialize().unwrap();
+        f
+    };
+    c.bench_function("fmi2DoStep 1 ms (10 x 1e-4 s, 20 modes)", |b| {
+        b.iter_custom(|iters| {
+            let mut elapsed = Duration::ZERO;
+            let mut fmu = fresh_fmu();
+            for k in 0..iters {
+                if k > 0 && k % CYCLE == 0 {
+                    fmu = fresh_fmu();
+                }
+                let t = (k % CYCLE) as f64 * 1e-3;
+                let start = Instant::now();
+                fmu.set_real(vr("engine_torque"), torque(k)).unwrap();
+                fmu.do_step(t, 1e-3).unwrap();
+                elapsed += start.elapsed();
             }
-            k += 1;
+            elapsed
+        })
+    });
+    let fresh_sim = || {
+        let mut s = Simulator::new(&model, SolverOptions::default()).unwrap();
+        s.initialize(RPM, torque(0)).unwrap();
+        s
+    };
+    c.bench_function("native 10 x Simulator::step (1e-4 s, 20 modes)", |b| {
+        b.iter_custom(|iters| {
+            let mut elapsed = Duration::ZERO;
+            let mut sim = fresh_sim();
+            for k in 0..iters {
+                if k > 0 && k % CYCLE == 0 {
+                    sim = fresh_sim();
+                }
+                let start = Instant::now();
+                for _ in 0..10 {
+                    sim.step(torque(k)).unwrap();
+                }
+                elapsed += start.elapsed();
+            }
+            elapsed
         })
     });
     std::fs::remove_dir_all(&out).ok();

@@ -5,6 +5,8 @@
 //! references cannot drift apart; the instantiation token (FMI 2 `guid`) hashes the table and the
 //! model text, and the library refuses resources that do not match it.
 
+pub mod import;
+
 use driveline::fmi::variables::{Causality, UNITS, VarType, VariableTable};
 use driveline::fmi::{MODEL_IDENTIFIER, instantiation_token, slave::DEFAULT_INITIAL_RPM};
 use driveline::model::Model;

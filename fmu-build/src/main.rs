@@ -1,10 +1,13 @@
-//! `cargo run --release -p fmu-build -- [MODEL] [--lib PATH] [--write-descriptions]`
+//! `cargo run --release -p fmu-build -- [MODEL] [--lib PATH] [--tip-in] [--write-descriptions]`
 //!
 //! Builds the shared library (cargo-zigbuild for glibc 2.17 when available), then writes
 //! `target/fmu/fmi2/Driveline.fmu` and `target/fmu/fmi3/Driveline.fmu` for MODEL (default
 //! `examples/compact_fwd_car.toml`). `--lib PATH` packages an existing library instead of
-//! building; `--write-descriptions` only regenerates the checked-in
+//! building; `--tip-in` then runs a tip-in through the FMI 2 FMU and prints the surging
+//! frequency; `--write-descriptions` only regenerates the checked-in
 //! `modelDescription/<model>/<fmi2|fmi3>/modelDescription.xml` of every `examples/*.toml`.
+
+mod tip_in;
 
 use fmu_build::{FmiVersion, build_cdylib, checked_in_description, checked_in_path, package};
 use std::path::{Path, PathBuf};
@@ -17,9 +20,11 @@ fn run() -> Result<(), Box<dyn std::error::Error>> {
         .to_path_buf();
     let mut model = workspace.join("examples/compact_fwd_car.toml");
     let mut lib: Option<PathBuf> = None;
+    let mut demo = false;
     let mut args = std::env::args().skip(1);
     while let Some(a) = args.next() {
         match a.as_str() {
+            "--tip-in" => demo = true,
             "--lib" => lib = Some(args.next().ok_or("--lib needs a path")?.into()),
             "--write-descriptions" => {
                 let mut files: Vec<PathBuf> = std::fs::read_dir(workspace.join("examples"))?
@@ -42,7 +47,7 @@ fn run() -> Result<(), Box<dyn std::error::Error>> {
                 return Ok(());
             }
             "-h" | "--help" => {
-                println!("usage: fmu-build [MODEL] [--lib PATH] [--write-descriptions]");
+                println!("usage: fmu-build [MODEL] [--lib PATH] [--tip-in] [--write-descriptions]");
                 return Ok(());
             }
             _ => model = PathBuf::from(a),
@@ -52,8 +57,12 @@ fn run() -> Result<(), Box<dyn std::error::Error>> {
         Some(l) => l,
         None => build_cdylib(&workspace)?,
     };
-    for fmu in package(&model, &lib, &workspace.join("target/fmu"))? {
+    let fmus = package(&model, &lib, &workspace.join("target/fmu"))?;
+    for fmu in &fmus {
         println!("wrote {}", fmu.display());
+    }
+    if demo {
+        tip_in::run(&fmus[0], &model, &workspace.join("target/fmu/run/fmi2"))?;
     }
     Ok(())
 }

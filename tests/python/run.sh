@@ -8,6 +8,8 @@ if [ ! -x "$venv/bin/python" ]; then
     python3 -m venv "$venv"
 fi
 "$venv/bin/pip" install -q -r "$here/requirements.txt"
+# cargo-zigbuild (with ziglang) from the venv builds the FMU binaries against glibc 2.17.
+export PATH="$venv/bin:$PATH"
 (cd "$root" && cargo build --release --bin driveline && cargo run --release -p fmu-build)
 cd "$here"
 exec "$venv/bin/python" -m pytest -q "$@"

@@ -36,7 +36,9 @@ def couple(engine_path, fmu2, h, scheme):
     eng.exitInitializationMode()
     dl = Fmu2(fmu2, "driveline")
     torque0 = MEAN + sum(a * np.sin(p) for _, a, p in ORDERS)
-    dl.start({"initial_rpm": 2000.0}, torque=torque0)
+    # The CLI starts from the quasi-static state under the mean torque: so does the FMU here
+    # (starting under torque0 would add a free surging oscillation that no step size removes).
+    dl.start({"initial_rpm": 2000.0}, torque=MEAN)
     steps = int(round(DURATION / h))
     t = 0.0
     speeds = []

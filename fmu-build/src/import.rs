@@ -1,0 +1,190 @@
+//! A minimal FMI 2.0 co-simulation importer over `libloading`: enough to step an unpacked
+//! Driveline FMU from Rust (the main-job demo and the import test), independently of the
+//! engine's own Rust API. The only `unsafe` of the packager lives here.
+
+use std::ffi::{CString, c_char, c_int, c_uint, c_void};
+use std::path::Path;
+
+type Instantiate = unsafe extern "C" fn(
+    *const c_char,
+    c_int,
+    *const c_char,
+    *const c_char,
+    *const Callbacks,
+    c_int,
+    c_int,
+) -> *mut c_void;
+type Simple = unsafe extern "C" fn(*mut c_void) -> c_int;
+type Setup = unsafe extern "C" fn(*mut c_void, c_int, f64, f64, c_int, f64) -> c_int;
+type GetReal = unsafe extern "C" fn(*mut c_void, *const c_uint, usize, *mut f64) -> c_int;
+type SetReal = unsafe extern "C" fn(*mut c_void, *const c_uint, usize, *const f64) -> c_int;
+type DoStep = unsafe extern "C" fn(*mut c_void, f64, f64, c_int) -> c_int;
+type Free = unsafe extern "C" fn(*mut c_void);
+
+/// `fmi2CallbackFunctions`; the FMU accepts a null logger.
+#[repr(C)]
+struct Callbacks {
+    logger: *const c_void,
+    allocate: *const c_void,
+    free: *const c_void,
+    step_finished: *const c_void,
+    env: *mut c_void,
+}
+
+/// A failed FMI call: the function and the status it returned.
+#[derive(Debug, thiserror::Error)]
+pub enum ImportError {
+    /// The library or one of its symbols could not be loaded.
+    #[error("loading the FMU binary: {0}")]
+    Load(#[from] libloading::Error),
+    /// A string argument contained a NUL byte.
+    #[error("argument contains a NUL byte: {0}")]
+    Nul(#[from] std::ffi::NulError),
+    /// `fmi2Instantiate` returned null.
+    #[error("fmi2Instantiate returned no instance")]
+    Instantiate,
+    /// A function returned a status other than fmi2OK.
+    #[error("{function} returned status {status}")]
+    Status {
+        /// FMI function.
+        function: &'static str,
+        /// Its fmi2Status.
+        status: i32,
+    },
+}
+
+/// One instance of an unpacked FMI 2 co-simulation FMU, in initialization or step mode.
+pub struct Fmu2 {
+    instance: *mut c_void,
+    get: GetReal,
+    set: SetReal,
+    step: DoStep,
+    enter: Simple,
+    exit: Simple,
+    setup: Setup,
+    free: Free,
+    _lib: libloading::Library,
+}
+
+fn check(function: &'static str, status: c_int) -> Result<(), ImportError> {
+    match status {
+        0 => Ok(()),
+        status => Err(ImportError::Status { function, status }),
+    }
+}
+
+impl Fmu2 {
+    /// Loads `binaries/linux64/<identifier>.so` of the unpacked FMU in `dir` and instantiates
+    /// it (co-simulation, no logging).
+    pub fn instantiate(dir: &Path, identifier: &str, guid: &str) -> Result<Fmu2, ImportError> {
+        let binary = dir.join(format!("binaries/linux64/{identifier}.so"));
+        // SAFETY: the library is a Driveline FMU; its initialisers have no preconditions.
+        let lib = unsafe { libloading::Library::new(binary)? };
+        // SAFETY: each symbol has the FMI 2.0 signature declared by the type it is read as.
+        let (instantiate, setup, enter, exit, get, set, step, free) = unsafe {
+            (
+                *lib.get::<Instantiate>(b"fmi2Instantiate")?,
+                *lib.get::<Setup>(b"fmi2SetupExperiment")?,
+                *lib.get::<Simple>(b"fmi2EnterInitializationMode")?,
+                *lib.get::<Simple>(b"fmi2ExitInitializationMode")?,
+                *lib.get::<GetReal>(b"fmi2GetReal")?,
+                *lib.get::<SetReal>(b"fmi2SetReal")?,
+                *lib.get::<DoStep>(b"fmi2DoStep")?,
+                *lib.get::<Free>(b"fmi2FreeInstance")?,
+            )
+        };
+        let callbacks = Callbacks {
+            logger: std::ptr::null(),
+            allocate: std::ptr::null(),
+            free: std::ptr::null(),
+            step_finished: std::ptr::null(),
+            env: std::ptr::null_mut(),
+        };
+        let uri = CString::new(format!("file://{}/resources", dir.display()))?;
+        let name = CString::new("rust-import")?;
+        let guid = CString::new(guid)?;
+        // SAFETY: valid NUL-terminated strings and a callbacks struct that outlive the call
+        // (the FMU copies what it keeps).
+        let instance = unsafe {
+            instantiate(
+                name.as_ptr(),
+                1,
+                guid.as_ptr(),
+                uri.as_ptr(),
+                &callbacks,
+                0,
+                0,
+            )
+        };
+        if instance.is_null() {
+            return Err(ImportError::Instantiate);
+        }
+        Ok(Fmu2 {
+            instance,
+            get,
+            set,
+            step,
+            enter,
+            exit,
+            setup,
+            free,
+            _lib: lib,
+        })
+    }
+
+    /// `fmi2SetupExperiment` (start time 0, no tolerance, no stop time), then enter and exit
+    /// initialization mode.
+    pub fn initialize(&mut self) -> Result<(), ImportError> {
+        // SAFETY: `instance` is live until drop; the functions take it and plain values.
+        unsafe {
+            check(
+                "fmi2SetupExperiment",
+                (self.setup)(self.instance, 0, 0.0, 0.0, 0, 0.0),
+            )?;
+            check("fmi2EnterInitializationMode", (self.enter)(self.instance))?;
+            check("fmi2ExitInitializationMode", (self.exit)(self.instance))
+        }
+    }
+
+    /// `fmi2SetReal` of one variable.
+    pub fn set_real(&mut self, vr: u32, value: f64) -> Result<(), ImportError> {
+        // SAFETY: one value reference and one value, both valid for the call.
+        check("fmi2SetReal", unsafe {
+            (self.set)(self.instance, &vr, 1, &value)
+        })
+    }
+
+    /// `fmi2GetReal` of one variable.
+    pub fn get_real(&mut self, vr: u32) -> Result<f64, ImportError> {
+        let mut value = 0.0;
+        // SAFETY: one value reference in, one writable f64 out.
+        check("fmi2GetReal", unsafe {
+            (self.get)(self.instance, &vr, 1, &mut value)
+        })?;
+        Ok(value)
+    }
+
+    /// `fmi2DoStep` from `t` over `h`.
+    pub fn do_step(&mut self, t: f64, h: f64) -> Result<(), ImportError> {
+        // SAFETY: `instance` is live; plain values.
+        check("fmi2DoStep", unsafe { (self.step)(self.instance, t, h, 1) })
+    }
+}
+
+impl Drop for Fmu2 {
+    fn drop(&mut self) {
+        // SAFETY: the instance came from fmi2Instantiate of this library, freed once, before
+        // the library is unloaded (fields drop after this body).
+        unsafe { (self.free)(self.instance) }
+    }
+}
+
+/// The `guid` attribute of an unpacked FMU's modelDescription.xml.
+pub fn guid(dir: &Path) -> std::io::Result<String> {
+    let md = std::fs::read_to_string(dir.join("modelDescription.xml"))?;
+    md.split("guid=\"")
+        .nth(1)
+        .and_then(|s| s.split('"').next())
+        .map(str::to_string)
+        .ok_or_else(|| std::io::Error::other("modelDescription.xml has no guid"))
+}
