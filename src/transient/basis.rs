@@ -53,18 +53,63 @@ impl Smooth {
                 smoothing: sigma,
             } => {
                 let z = sigma * w;
-                (amplitude * z.atan(), amplitude * sigma / (1.0 + z * z))
+                (amplitude * atan(z), amplitude * sigma / (1.0 + z * z))
             }
             Smooth::Road {
                 rolling,
                 aero,
                 smoothing,
-            } => (
-                crate::laws::road_load::force(rolling, aero, smoothing, w),
-                crate::laws::road_load::slope(rolling, aero, smoothing, w),
-            ),
+            } => {
+                // crate::laws::road_load::{force, slope} with one arctangent.
+                let z = smoothing * w;
+                let r = rolling * std::f64::consts::FRAC_2_PI;
+                (
+                    r * atan(z) + aero * w * w.abs(),
+                    r * smoothing / (1.0 + z * z) + 2.0 * aero * w.abs(),
+                )
+            }
         }
     }
+}
+
+/// `atan(x)` to about one ulp (Cephes `atan`: reduction to |x| <= 0.66 and a (4, 5) rational
+/// minimax approximation), inlined into the Newton iteration of a step; `f64::atan` of the
+/// system libm is a call costing several times more.
+#[inline]
+pub(crate) fn atan(x: f64) -> f64 {
+    const P: [f64; 5] = [
+        -8.750_608_600_031_904e-1,
+        -1.615_753_718_733_365e1,
+        -7.500_855_792_314_705e1,
+        -1.228_866_684_490_136_2e2,
+        -6.485_021_904_942_025e1,
+    ];
+    const Q: [f64; 5] = [
+        2.485_846_490_142_306_3e1,
+        1.650_270_098_316_988_6e2,
+        4.328_810_604_912_902_7e2,
+        4.853_903_996_359_137e2,
+        1.945_506_571_482_614e2,
+    ];
+    const T3P8: f64 = 2.414_213_562_373_095; // tan(3 pi / 8)
+    const MOREBITS: f64 = 6.123_233_995_736_766e-17; // pi/2 - f64(pi/2)
+    let a = x.abs();
+    let (base, r, extra) = if a > T3P8 {
+        (std::f64::consts::FRAC_PI_2, -1.0 / a, MOREBITS)
+    } else if a <= 0.66 {
+        (0.0, a, 0.0)
+    } else {
+        (
+            std::f64::consts::FRAC_PI_4,
+            (a - 1.0) / (a + 1.0),
+            0.5 * MOREBITS,
+        )
+    };
+    let z = r * r;
+    let num = (((P[0] * z + P[1]) * z + P[2]) * z + P[3]) * z + P[4];
+    let den = ((((z + Q[0]) * z + Q[1]) * z + Q[2]) * z + Q[3]) * z + Q[4];
+    let y = base + (r * (z * num / den) + r + extra);
+    if x.is_nan() { x } else { y.copysign(x) }
 }
 
 /// What a smooth term acts on: a coupling's measure or a road-loaded coordinate.
@@ -122,13 +167,14 @@ pub(crate) fn source_vector(asm: &Assembly, source: SmoothSource) -> Vec<f64> {
     v
 }
 
-/// The Newmark (average acceleration) operator of one step length `h`:
-/// `S = M + h/2 C + h^2/4 K`, its inverse, `S^-1 B` and `E = h/2 B^T S^-1 B`.
+/// The Newmark (average acceleration) operator of one step length `h`, in the velocity form
+/// of the step (`S v1 = M vp + h/2 (f - K (q0 + h/2 v0)) - h/2 B g1`, `S = M + h/2 C +
+/// h^2/4 K`): `S^-1`, `h/2 S^-1 B` and `E = h/2 B^T S^-1 B`.
 #[derive(Debug, Clone)]
 pub(crate) struct Operator {
     pub h: f64,
     pub sinv: Vec<f64>,
-    pub sinv_b: Vec<f64>,
+    pub sinv_b_h: Vec<f64>,
     pub e: Vec<f64>,
 }
 
@@ -138,7 +184,7 @@ impl Operator {
         Operator {
             h: f64::NAN,
             sinv: vec![0.0; d * d],
-            sinv_b: vec![0.0; d * p],
+            sinv_b_h: vec![0.0; d * p],
             e: vec![0.0; p * p],
         }
     }
@@ -168,23 +214,22 @@ impl Operator {
                 s[idx] = m + 0.5 * h * basis.damping[idx] + 0.25 * h * h * k;
             }
         }
-        spd_inverse(s, d, &mut self.sinv[..d * d])
-            .map_err(|_| TransientError::Singular { step: h })?;
+        let sinv = &mut self.sinv[..d * d];
+        spd_inverse(s, d, sinv).map_err(|_| TransientError::Singular { step: h })?;
         for j in 0..p {
             let (col, out) = (
                 &basis.nl[j * d..(j + 1) * d],
-                &mut self.sinv_b[j * d..(j + 1) * d],
+                &mut self.sinv_b_h[j * d..(j + 1) * d],
             );
-            matvec(&self.sinv[..d * d], d, d, col, out);
+            matvec(sinv, d, d, col, out);
+            out.iter_mut().for_each(|x| *x *= 0.5 * h);
         }
         for j in 0..p {
             for i in 0..p {
-                self.e[i + j * p] = 0.5
-                    * h
-                    * super::dense::dot(
-                        &basis.nl[i * d..(i + 1) * d],
-                        &self.sinv_b[j * d..(j + 1) * d],
-                    );
+                self.e[i + j * p] = super::dense::dot(
+                    &basis.nl[i * d..(i + 1) * d],
+                    &self.sinv_b_h[j * d..(j + 1) * d],
+                );
             }
         }
         self.h = h;
@@ -226,6 +271,8 @@ pub(crate) struct Basis {
     /// Measure columns of every coupling (d x couplings) and their value at `q = 0`.
     pub measure: Vec<f64>,
     pub measure_static: Vec<f64>,
+    /// Range of each coupling's measure in which its state holds ([`crate::laws::interval`]).
+    pub bounds: Vec<(f64, f64)>,
     /// Residual flexibility of the dropped modes (pseudo-modal; zero when every mode is kept):
     /// per coupling, the static measure of a unit input torque, and (couplings x p, row-major)
     /// of a unit force of each smooth term (mode-acceleration correction of the measures).
@@ -279,6 +326,12 @@ pub(crate) fn build(
     };
     let mut input_r = vec![0.0; n];
     asm.reduce_force(asm.input, 1.0, &mut input_r);
+    let bounds: Vec<(f64, f64)> = asm
+        .couplings
+        .iter()
+        .zip(&cfg.states)
+        .map(|(c, &st)| crate::laws::interval(&c.law, st))
+        .collect();
 
     match kind {
         SolverKind::PseudoModal => {
@@ -397,6 +450,7 @@ pub(crate) fn build(
                     .collect(),
                 measure,
                 measure_static,
+                bounds,
                 highest_hz,
                 op: Operator::with_capacity(d, p),
             };
@@ -485,6 +539,7 @@ pub(crate) fn build(
                     .collect(),
                 measure,
                 measure_static: vec![0.0; nc],
+                bounds,
                 highest_hz,
                 op: Operator::with_capacity(d, p),
             };
@@ -515,5 +570,25 @@ impl Retained {
             Retained::UpTo(f) => below(f),
             Retained::Both(n, f) => n.min(below(f)),
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    #[test]
+    fn fast_atan_matches_the_library_to_two_ulp() {
+        let mut worst = 0.0f64;
+        for k in 0..200_001 {
+            // Log-spaced over 1e-8 .. 1e8, both signs, and the reduction boundaries.
+            let x = 10f64.powf(-8.0 + 16.0 * k as f64 / 200_000.0);
+            for v in [x, -x, 0.66, 0.66f64.next_up(), 2.414_213_562_373_095] {
+                let (a, b) = (super::atan(v), v.atan());
+                worst = worst.max((a - b).abs() / (f64::EPSILON * b.abs()));
+            }
+        }
+        assert!(worst <= 2.0, "worst error {worst} ulp");
+        assert_eq!(super::atan(0.0), 0.0);
+        assert_eq!(super::atan(f64::INFINITY), std::f64::consts::FRAC_PI_2);
+        assert!(super::atan(f64::NAN).is_nan());
     }
 }

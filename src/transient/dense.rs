@@ -1,16 +1,31 @@
 //! Small dense kernels on column-major `d x d` buffers, for the time loop: they work in place on
 //! preallocated storage, so a time step never allocates.
 
-/// `out = a x` for a column-major `rows x cols` matrix.
+/// `out = a x` for a column-major `rows x cols` matrix (four columns per pass over `out`).
 #[inline]
 pub(crate) fn matvec(a: &[f64], rows: usize, cols: usize, x: &[f64], out: &mut [f64]) {
-    out[..rows].iter_mut().for_each(|o| *o = 0.0);
-    for (j, &xj) in x[..cols].iter().enumerate() {
-        if xj == 0.0 {
-            continue;
+    let out = &mut out[..rows];
+    out.iter_mut().for_each(|o| *o = 0.0);
+    let a = &a[..rows * cols];
+    let x = &x[..cols];
+    let mut j = 0;
+    while j + 4 <= cols {
+        let (c0, c1, c2, c3) = (
+            &a[j * rows..(j + 1) * rows],
+            &a[(j + 1) * rows..(j + 2) * rows],
+            &a[(j + 2) * rows..(j + 3) * rows],
+            &a[(j + 3) * rows..(j + 4) * rows],
+        );
+        let (x0, x1, x2, x3) = (x[j], x[j + 1], x[j + 2], x[j + 3]);
+        for i in 0..rows {
+            out[i] += (c0[i] * x0 + c1[i] * x1) + (c2[i] * x2 + c3[i] * x3);
         }
+        j += 4;
+    }
+    for j in j..cols {
+        let xj = x[j];
         let col = &a[j * rows..(j + 1) * rows];
-        for (o, &c) in out[..rows].iter_mut().zip(col) {
+        for (o, &c) in out.iter_mut().zip(col) {
             *o += c * xj;
         }
     }
@@ -20,15 +35,25 @@ pub(crate) fn matvec(a: &[f64], rows: usize, cols: usize, x: &[f64], out: &mut [
 #[inline]
 pub(crate) fn matvec_t(a: &[f64], rows: usize, cols: usize, x: &[f64], out: &mut [f64]) {
     for (j, o) in out[..cols].iter_mut().enumerate() {
-        let col = &a[j * rows..(j + 1) * rows];
-        *o = col.iter().zip(&x[..rows]).map(|(c, x)| c * x).sum();
+        *o = dot(&a[j * rows..(j + 1) * rows], &x[..rows]);
     }
 }
 
-/// Dot product.
+/// Dot product (four partial sums, so that it vectorizes).
 #[inline]
 pub(crate) fn dot(a: &[f64], b: &[f64]) -> f64 {
-    a.iter().zip(b).map(|(x, y)| x * y).sum()
+    let n = a.len().min(b.len());
+    let (a, b) = (&a[..n], &b[..n]);
+    let mut s = [0.0f64; 4];
+    let (ca, cb) = (a.chunks_exact(4), b.chunks_exact(4));
+    let (ra, rb) = (ca.remainder(), cb.remainder());
+    for (x, y) in ca.zip(cb) {
+        for k in 0..4 {
+            s[k] += x[k] * y[k];
+        }
+    }
+    let tail: f64 = ra.iter().zip(rb).map(|(x, y)| x * y).sum();
+    (s[0] + s[1]) + (s[2] + s[3]) + tail
 }
 
 /// Inverse of a symmetric positive definite matrix by Cholesky: `a` is overwritten by the
@@ -83,6 +108,35 @@ pub(crate) fn spd_inverse(a: &mut [f64], d: usize, inv: &mut [f64]) -> Result<()
         }
     }
     Ok(())
+}
+
+/// Solves `a x = b` in place by Gaussian elimination without pivoting, for matrices whose
+/// leading minors are known to be positive (`I + E D` with `E` positive semi-definite and `D >=
+/// 0` diagonal); false (with `a` and `b` overwritten) at a pivot that is not positive and
+/// finite.
+pub(crate) fn solve_unpivoted(a: &mut [f64], p: usize, b: &mut [f64]) -> bool {
+    for col in 0..p {
+        let d = a[col + col * p];
+        if !(d > 0.0 && d.is_finite()) {
+            return false;
+        }
+        let inv = 1.0 / d;
+        for r in col + 1..p {
+            let f = a[r + col * p] * inv;
+            for c in col + 1..p {
+                a[r + c * p] -= f * a[col + c * p];
+            }
+            b[r] -= f * b[col];
+        }
+    }
+    for r in (0..p).rev() {
+        let mut s = b[r];
+        for c in r + 1..p {
+            s -= a[r + c * p] * b[c];
+        }
+        b[r] = s / a[r + r * p];
+    }
+    true
 }
 
 /// Solves `a x = b` in place (`b` becomes `x`) by Gaussian elimination with partial pivoting;

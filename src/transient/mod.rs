@@ -187,12 +187,12 @@ pub struct Simulator {
 
 #[derive(Debug, Clone)]
 struct Workspace {
-    q0: Vec<f64>,
-    v0: Vec<f64>,
-    a0: Vec<f64>,
-    g0: Vec<f64>,
+    /// The state at the end of the trial step (committed by [`Simulator::commit`]).
+    q1: Vec<f64>,
+    v1: Vec<f64>,
+    a1: Vec<f64>,
+    g1: Vec<f64>,
     vp: Vec<f64>,
-    qp: Vec<f64>,
     r: Vec<f64>,
     y: Vec<f64>,
     t: Vec<f64>,
@@ -205,7 +205,7 @@ struct Workspace {
     delta: Vec<f64>,
     jac: Vec<f64>,
     scratch: Vec<f64>,
-    energy0: EnergyBalance,
+    energy1: EnergyBalance,
 }
 
 impl Simulator {
@@ -272,12 +272,11 @@ impl Simulator {
         let key = Configuration::default_for(&assembly);
         let v = |len: usize| vec![0.0; len];
         let ws = Workspace {
-            q0: v(n),
-            v0: v(n),
-            a0: v(n),
-            g0: v(p),
+            q1: v(n),
+            v1: v(n),
+            a1: v(n),
+            g1: v(p),
             vp: v(n),
-            qp: v(n),
             r: v(n),
             y: v(n),
             t: v(n),
@@ -290,7 +289,7 @@ impl Simulator {
             delta: v(p),
             jac: v(p * p),
             scratch: v(n * n),
-            energy0: EnergyBalance::default(),
+            energy1: EnergyBalance::default(),
         };
         Ok(Simulator {
             assembly,
@@ -398,15 +397,15 @@ impl Simulator {
         let mut remaining = dt;
         let mut nominal = true;
         for _ in 0..=MAX_SWITCHES_PER_STEP {
-            self.save();
             self.advance(remaining, nominal)?;
             let Some((coupling, s, next)) = self.first_crossing(remaining) else {
+                self.commit();
                 break;
             };
-            self.restore_saved();
             let h1 = s * remaining;
             if h1 > 1e-12 * dt {
                 self.advance(h1, false)?;
+                self.commit();
             }
             self.switch(coupling, next)?;
             remaining -= h1;
@@ -801,25 +800,23 @@ impl Simulator {
         }
     }
 
-    fn save(&mut self) {
-        let d = self.bases[self.current].dim;
-        self.ws.q0[..d].copy_from_slice(&self.q[..d]);
-        self.ws.v0[..d].copy_from_slice(&self.v[..d]);
-        self.ws.a0[..d].copy_from_slice(&self.a[..d]);
-        self.ws.g0.copy_from_slice(&self.g);
-        self.ws.energy0 = self.energy;
+    /// Makes the trial state of the last [`Simulator::advance`] the current one.
+    fn commit(&mut self) {
+        let ws = &mut self.ws;
+        std::mem::swap(&mut self.q, &mut ws.q1);
+        std::mem::swap(&mut self.v, &mut ws.v1);
+        std::mem::swap(&mut self.a, &mut ws.a1);
+        std::mem::swap(&mut self.g, &mut ws.g1);
+        self.energy = ws.energy1;
     }
 
-    fn restore_saved(&mut self) {
-        let d = self.bases[self.current].dim;
-        self.q[..d].copy_from_slice(&self.ws.q0[..d]);
-        self.v[..d].copy_from_slice(&self.ws.v0[..d]);
-        self.a[..d].copy_from_slice(&self.ws.a0[..d]);
-        self.g.copy_from_slice(&self.ws.g0);
-        self.energy = self.ws.energy0;
-    }
-
-    /// One Newmark step of length `h` in the current configuration.
+    /// One Newmark step of length `h` in the current configuration, from the current state
+    /// into the trial state `ws.{q1, v1, a1, g1, energy1}` (the current state is untouched).
+    ///
+    /// Velocity form of the average-acceleration step: with `vp = v0 + h/2 a0`,
+    /// `S v1 = M vp + h/2 (f - K (q0 + h/2 v0)) - h/2 B g1`, then `a1 = 2/h (v1 - vp)` and
+    /// `q1 = q0 + h/2 (v0 + v1)` (algebraically the acceleration form `S a1 = f - C vp - K qp -
+    /// B g1`, with one matrix-vector product fewer in modal coordinates).
     fn advance(&mut self, h: f64, nominal: bool) -> Result<(), TransientError> {
         if !nominal {
             let b = &self.bases[self.current];
@@ -830,31 +827,37 @@ impl Simulator {
         let d = b.dim;
         let p = b.smooth.len();
         let ws = &mut self.ws;
-        // Predictors.
-        for i in 0..d {
-            ws.vp[i] = self.v[i] + 0.5 * h * self.a[i];
-            ws.qp[i] = self.q[i] + h * self.v[i] + 0.25 * h * h * self.a[i];
-        }
-        // r = load + input tau - C vp - K qp
-        matvec(&b.damping, d, d, &ws.vp, &mut ws.r);
-        if b.diagonal_stiffness {
+        let hh = 0.5 * h;
+        let tau = self.torque;
+        let (q0, v0, a0) = (&self.q[..d], &self.v[..d], &self.a[..d]);
+        // r = M vp + h/2 (f - K (q0 + h/2 v0)).
+        if b.diagonal_stiffness && b.mass.is_none() {
             for i in 0..d {
-                ws.r[i] =
-                    b.load[i] + b.input[i] * self.torque - ws.r[i] - b.stiffness[i] * ws.qp[i];
+                let vp = v0[i] + hh * a0[i];
+                ws.vp[i] = vp;
+                ws.r[i] = vp
+                    + hh * (b.load[i] + b.input[i] * tau - b.stiffness[i] * (q0[i] + hh * v0[i]));
             }
         } else {
-            matvec(&b.stiffness, d, d, &ws.qp, &mut ws.t);
             for i in 0..d {
-                ws.r[i] = b.load[i] + b.input[i] * self.torque - ws.r[i] - ws.t[i];
+                ws.vp[i] = v0[i] + hh * a0[i];
+                ws.t[i] = q0[i] + hh * v0[i];
+            }
+            matvec(&b.stiffness, d, d, &ws.t, &mut ws.y);
+            match &b.mass {
+                Some(m) => matvec(m, d, d, &ws.vp, &mut ws.r),
+                None => ws.r[..d].copy_from_slice(&ws.vp[..d]),
+            }
+            for i in 0..d {
+                ws.r[i] += hh * (b.load[i] + b.input[i] * tau - ws.y[i]);
             }
         }
-        matvec(&op.sinv, d, d, &ws.r, &mut ws.y);
+        // Linear end velocity (smooth forces of the step excluded).
+        matvec(&op.sinv, d, d, &ws.r, &mut ws.v1);
+        ws.g1.copy_from_slice(&self.g);
         // Smooth forces: solve w + E g(w) = w0 by Newton on the p measures.
         if p > 0 {
-            for i in 0..d {
-                ws.t[i] = ws.vp[i] + 0.5 * h * ws.y[i];
-            }
-            matvec_t(&b.nl, d, p, &ws.t, &mut ws.w0);
+            matvec_t(&b.nl, d, p, &ws.v1, &mut ws.w0);
             // Start from the linear predictor corrected by the forces of the last step.
             matvec(&op.e, p, p, &self.g, &mut ws.res);
             for j in 0..p {
@@ -862,38 +865,32 @@ impl Simulator {
             }
             let scale = ws.w0.iter().fold(1.0f64, |m, x| m.max(x.abs()));
             let mut converged = false;
-            let residual = |ws: &mut Workspace, g: &mut [f64], w: &[f64]| -> f64 {
+            let e = &op.e[..p * p];
+            let residual = |ws: &mut Workspace, w: &[f64]| -> f64 {
                 for j in 0..p {
                     let (gj, dj) = b.smooth[j].eval(w[j]);
-                    g[j] = gj;
+                    ws.g1[j] = gj;
                     ws.gd[j] = dj;
                 }
-                matvec(&op.e, p, p, g, &mut ws.res);
                 let mut norm = 0.0f64;
-                for j in 0..p {
-                    ws.res[j] += w[j] - ws.w0[j];
-                    norm = norm.max(ws.res[j].abs());
+                for r in 0..p {
+                    let mut s = w[r] - ws.w0[r];
+                    for c in 0..p {
+                        s += e[r + c * p] * ws.g1[c];
+                    }
+                    ws.res[r] = s;
+                    norm = norm.max(s.abs());
                 }
                 norm
             };
             let mut wv = std::mem::take(&mut ws.w);
-            let mut norm = residual(ws, &mut self.g, &wv);
+            let mut norm = residual(ws, &wv);
             for _ in 0..60 {
                 if norm <= 1e-13 * scale {
                     converged = true;
                     break;
                 }
-                // J = I + E diag(gd)
-                for c in 0..p {
-                    for r in 0..p {
-                        ws.jac[r + c * p] =
-                            op.e[r + c * p] * ws.gd[c] + f64::from(u8::from(r == c));
-                    }
-                }
-                for j in 0..p {
-                    ws.delta[j] = -ws.res[j];
-                }
-                if !dense::solve_in_place(&mut ws.jac, p, &mut ws.delta) {
+                if !newton_direction(e, p, ws) {
                     break;
                 }
                 let mut lambda = 1.0;
@@ -902,7 +899,7 @@ impl Simulator {
                     for j in 0..p {
                         wv[j] += lambda * ws.delta[j];
                     }
-                    let new_norm = residual(ws, &mut self.g, &wv);
+                    let new_norm = residual(ws, &wv);
                     if new_norm < norm || trial >= 30 {
                         norm = new_norm;
                         break;
@@ -920,56 +917,59 @@ impl Simulator {
                     time: self.steps as f64 * self.options.step,
                 });
             }
-        }
-        // a1 = y - S^-1 B g
-        for (j, &g) in self.g.iter().enumerate() {
-            let col = &op.sinv_b[j * d..(j + 1) * d];
-            for i in 0..d {
-                ws.y[i] -= col[i] * g;
+            // v1 -= h/2 S^-1 B g1
+            for j in 0..p {
+                let g = ws.g1[j];
+                let col = &op.sinv_b_h[j * d..(j + 1) * d];
+                for i in 0..d {
+                    ws.v1[i] -= col[i] * g;
+                }
             }
         }
+        let two_h = 2.0 / h;
+        for i in 0..d {
+            let v1 = ws.v1[i];
+            ws.a1[i] = two_h * (v1 - ws.vp[i]);
+            ws.q1[i] = q0[i] + hh * (v0[i] + v1);
+        }
+        ws.energy1 = self.energy;
         if self.track_energy {
-            // Increments: dx = h/2 (v0 + v1), with v1 = vp + h/2 a1.
+            // Increments: dx = h/2 (v0 + v1).
             for i in 0..d {
-                let v1 = ws.vp[i] + 0.5 * h * ws.y[i];
-                ws.t[i] = 0.5 * (self.v[i] + v1); // mean velocity
+                ws.t[i] = 0.5 * (v0[i] + ws.v1[i]); // mean velocity
             }
+            let e = &mut ws.energy1;
             matvec(&b.c_elements, d, d, &ws.t, &mut ws.r);
-            self.energy.viscous += h * dot(&ws.t[..d], &ws.r[..d]);
+            e.viscous += h * dot(&ws.t[..d], &ws.r[..d]);
             matvec(&b.c_modal, d, d, &ws.t, &mut ws.r);
-            self.energy.modal += h * dot(&ws.t[..d], &ws.r[..d]);
-            self.energy.engine_work += h * self.torque * dot(&b.input[..d], &ws.t[..d]);
+            e.modal += h * dot(&ws.t[..d], &ws.r[..d]);
+            e.engine_work += h * tau * dot(&b.input[..d], &ws.t[..d]);
             for j in 0..p {
                 let dm = h * dot(&b.nl[j * d..(j + 1) * d], &ws.t[..d]);
-                let work = 0.5 * (ws.g0[j] + self.g[j]) * dm;
+                let work = 0.5 * (self.g[j] + ws.g1[j]) * dm;
                 match self.sources[j].0 {
-                    SmoothSource::Road(_) => self.energy.road_load += work,
+                    SmoothSource::Road(_) => e.road_load += work,
                     SmoothSource::Coupling(c) => match self.assembly.couplings[c].law {
-                        LawSpec::Clutch(_) => self.energy.hysteresis += work,
-                        _ => self.energy.drag += work,
+                        LawSpec::Clutch(_) => e.hysteresis += work,
+                        _ => e.drag += work,
                     },
                 }
             }
         }
-        for i in 0..d {
-            self.a[i] = ws.y[i];
-            self.v[i] = ws.vp[i] + 0.5 * h * ws.y[i];
-            self.q[i] = ws.qp[i] + 0.25 * h * h * ws.y[i];
-        }
         Ok(())
     }
 
-    /// The earliest coupling leaving its state during the step just taken (from the saved
-    /// state to the current one), with the step fraction of the crossing and the new state.
+    /// The earliest coupling leaving its state during the trial step (from the current state
+    /// to the trial state), with the step fraction of the crossing and the new state.
     fn first_crossing(&self, h: f64) -> Option<(usize, f64, State)> {
         let b = &self.bases[self.current];
         let d = b.dim;
         let mut best: Option<(usize, f64, State)> = None;
         for &ci in &self.switching {
             let col = &b.measure[ci * d..(ci + 1) * d];
-            let d1 = self.measure_at(b, ci, &self.q, &self.g);
+            let d1 = self.measure_at(b, ci, &self.ws.q1, &self.ws.g1);
             let state = b.config.states[ci];
-            let (lo, hi) = laws::interval(&self.assembly.couplings[ci].law, state);
+            let (lo, hi) = b.bounds[ci];
             let upward = if d1 > hi {
                 true
             } else if d1 < lo {
@@ -978,9 +978,9 @@ impl Simulator {
                 continue;
             };
             let bound = if upward { hi } else { lo };
-            let d0 = self.measure_at(b, ci, &self.ws.q0, &self.ws.g0);
-            let r0 = h * dot(col, &self.ws.v0[..d]);
-            let r1 = h * dot(col, &self.v[..d]);
+            let d0 = self.measure_at(b, ci, &self.q, &self.g);
+            let r0 = h * dot(col, &self.v[..d]);
+            let r1 = h * dot(col, &self.ws.v1[..d]);
             let s = crossing(d0 - bound, r0, d1 - bound, r1);
             if best.is_none_or(|(_, bs, _)| s < bs) {
                 best = Some((ci, s, laws::neighbour(state, upward)));
@@ -1033,6 +1033,75 @@ impl Simulator {
         self.recompute_acceleration();
         Ok(())
     }
+}
+
+/// Below this, a column `E_j gd_j` of the Newton matrix is left out (taken as the identity's):
+/// the iteration then contracts the error by at most `p` times this per step on top of
+/// Newton's quadratic rate, and it still stops on the same residual test.
+const NEGLIGIBLE_COUPLING: f64 = 1e-6;
+
+/// The Newton direction `delta` of `w + E g(w) = w0` from `ws.res` and `ws.gd`: `(I + E
+/// diag(gd)) delta = -res`, solved on the measures whose column `E_j gd_j` is not negligible
+/// (the saturated drags and frictions have `gd ~ 0`), the others by substitution. E is
+/// positive semi-definite and `gd >= 0`, so the reduced matrix `(E + diag(1/gd)) diag(gd)`
+/// factors stably without pivoting. False when it is singular.
+fn newton_direction(e: &[f64], p: usize, ws: &mut Workspace) -> bool {
+    let mut active = [0usize; 16];
+    let mut na = 0;
+    for c in 0..p {
+        let col = &e[c * p..(c + 1) * p];
+        let size = col.iter().fold(0.0f64, |m, x| m.max(x.abs())) * ws.gd[c];
+        if size > NEGLIGIBLE_COUPLING || size.is_nan() {
+            if na == active.len() {
+                na = usize::MAX;
+                break;
+            }
+            active[na] = c;
+            na += 1;
+        }
+    }
+    if na == usize::MAX {
+        // Many strong couplings: the full matrix.
+        for c in 0..p {
+            for r in 0..p {
+                ws.jac[r + c * p] = e[r + c * p] * ws.gd[c] + f64::from(u8::from(r == c));
+            }
+        }
+        for j in 0..p {
+            ws.delta[j] = -ws.res[j];
+        }
+        return dense::solve_unpivoted(&mut ws.jac, p, &mut ws.delta);
+    }
+    let act = &active[..na];
+    for (ci, &c) in act.iter().enumerate() {
+        for (ri, &r) in act.iter().enumerate() {
+            ws.jac[ri + ci * na] = e[r + c * p] * ws.gd[c] + f64::from(u8::from(r == c));
+        }
+    }
+    for (ri, &r) in act.iter().enumerate() {
+        ws.scratch[ri] = -ws.res[r];
+    }
+    if na > 0 && !dense::solve_unpivoted(&mut ws.jac[..na * na], na, &mut ws.scratch[..na]) {
+        return false;
+    }
+    for j in 0..p {
+        ws.delta[j] = -ws.res[j];
+    }
+    for (ci, &c) in act.iter().enumerate() {
+        ws.delta[c] = ws.scratch[ci];
+    }
+    // Rows outside the active set: delta_r = -res_r - sum_c E_rc gd_c delta_c.
+    for r in 0..p {
+        if act.contains(&r) {
+            continue;
+        }
+        let mut s = ws.delta[r];
+        for &c in act {
+            s -= e[r + c * p] * ws.gd[c] * ws.delta[c];
+        }
+        ws.delta[r] = s;
+    }
+    true
 }
 
 fn state_fits(law: &LawSpec, state: State) -> bool {
