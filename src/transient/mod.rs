@@ -872,16 +872,16 @@ impl Simulator {
                     ws.g1[j] = gj;
                     ws.gd[j] = dj;
                 }
-                let mut norm = 0.0f64;
-                for r in 0..p {
-                    let mut s = w[r] - ws.w0[r];
-                    for c in 0..p {
-                        s += e[r + c * p] * ws.g1[c];
-                    }
-                    ws.res[r] = s;
-                    norm = norm.max(s.abs());
+                let res = &mut ws.res[..p];
+                for ((r, wj), w0) in res.iter_mut().zip(&w[..p]).zip(&ws.w0[..p]) {
+                    *r = wj - w0;
                 }
-                norm
+                for (col, &g) in e.chunks_exact(p).zip(&ws.g1[..p]) {
+                    for (r, c) in res.iter_mut().zip(col) {
+                        *r += c * g;
+                    }
+                }
+                res.iter().fold(0.0f64, |m, r| m.max(r.abs()))
             };
             let mut wv = std::mem::take(&mut ws.w);
             let mut norm = residual(ws, &wv);
@@ -918,11 +918,10 @@ impl Simulator {
                 });
             }
             // v1 -= h/2 S^-1 B g1
-            for j in 0..p {
-                let g = ws.g1[j];
-                let col = &op.sinv_b_h[j * d..(j + 1) * d];
-                for i in 0..d {
-                    ws.v1[i] -= col[i] * g;
+            let v1 = &mut ws.v1[..d];
+            for (col, &g) in op.sinv_b_h.chunks_exact(d).zip(&ws.g1[..p]) {
+                for (v, c) in v1.iter_mut().zip(col) {
+                    *v -= c * g;
                 }
             }
         }
