@@ -99,6 +99,47 @@ fn truncated_pseudo_modal_follows_the_full_solver_and_surging_matches_the_first_
 }
 
 #[test]
+fn van_backout_pseudo_modal_follows_the_full_solver() {
+    // The loose 3rd pinion rattles in the back-out while the final drive and the 1st-gear mesh
+    // open and close; a basis of the 20 lowest modes used to lose the pinion's contact mode
+    // (every open mesh adds a rigid-body mode) and sent it to 1e17 rpm.
+    let scenario = Scenario::from_path(&example("van_backout_disengage.toml")).unwrap();
+    let model = Model::from_path(scenario.model.as_ref().unwrap()).unwrap();
+    let model = scenario.apply_to(&model).unwrap();
+    let mut options = scenario.solver_options();
+    assert_eq!(options.solver, SolverKind::PseudoModal);
+    assert_eq!(options.modes, Some(20));
+    let modal = transient::run(&model, &scenario, options.clone(), &mut |_| {}).unwrap();
+    options.solver = SolverKind::Full;
+    let full = transient::run(&model, &scenario, options, &mut |_| {}).unwrap();
+    let t = full.recording.column("time").unwrap();
+    let start = t.partition_point(|&x| x < 2.0);
+    for node in ["crown", "gear3_pinion", "flywheel"] {
+        let name = format!("{node}.speed");
+        let a = modal.recording.column(&name).unwrap();
+        let b = full.recording.column(&name).unwrap();
+        let rms =
+            (a.iter().zip(&b).map(|(x, y)| (x - y).powi(2)).sum::<f64>() / a.len() as f64).sqrt();
+        // Amplitude of the back-out and ring-down oscillation (half the peak-to-peak after 2 s).
+        let (lo, hi) = b[start..]
+            .iter()
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), &x| {
+                (l.min(x), h.max(x))
+            });
+        let amplitude = 0.5 * (hi - lo);
+        eprintln!(
+            "{node}: RMS difference {rms:.3e} rad/s over the run, back-out amplitude {amplitude:.3} rad/s, ratio {:.2e}",
+            rms / amplitude
+        );
+        // 1 %: the pinion's rattle amplifies any difference. With all 26 modes kept, where
+        // both solvers integrate the same equations, round-off alone gives 5.3e-3 on the pinion
+        // and 4.3e-4 on the crown; the 20-mode basis gives 4.2e-3 and 2.7e-4, so the bound
+        // sits a factor 2 above that floor on the pinion.
+        assert!(rms < 0.01 * amplitude, "{node}: {rms} vs {amplitude}");
+    }
+}
+
+#[test]
 fn snapshot_restore_replays_bit_exactly_and_corrupt_buffers_are_rejected() {
     let (model, scenario) = surging();
     let mut sim = Simulator::new(&model, scenario.solver_options()).unwrap();

@@ -273,6 +273,9 @@ pub(crate) struct Basis {
     pub measure_static: Vec<f64>,
     /// Range of each coupling's measure in which its state holds ([`crate::laws::interval`]).
     pub bounds: Vec<(f64, f64)>,
+    /// `v^T M^-1 v` of each coupling's measure (the squared norm of its column when every
+    /// mode is kept).
+    pub measure_norm: Vec<f64>,
     /// Residual flexibility of the dropped modes (pseudo-modal; zero when every mode is kept):
     /// per coupling, the static measure of a unit input torque, and (couplings x p, row-major)
     /// of a unit force of each smooth term (mode-acceleration correction of the measures).
@@ -326,6 +329,18 @@ pub(crate) fn build(
     };
     let mut input_r = vec![0.0; n];
     asm.reduce_force(asm.input, 1.0, &mut input_r);
+    let measure_norm: Vec<f64> = asm
+        .couplings
+        .iter()
+        .map(|c| {
+            (0..n)
+                .map(|j| {
+                    let m: f64 = c.reduced.iter().map(|&(r, a)| a * all.shapes[(r, j)]).sum();
+                    m * m
+                })
+                .sum()
+        })
+        .collect();
     let bounds: Vec<(f64, f64)> = asm
         .couplings
         .iter()
@@ -339,11 +354,12 @@ pub(crate) fn build(
                 .count(&all.frequencies_hz())
                 .max(rigid.min(n))
                 .min(n);
-            let d = count;
+            let keep = retained_modes(asm, cfg, &all, rigid, count);
+            let d = keep.len();
             let mut phi = vec![0.0; n * d];
-            for j in 0..d {
+            for (j, &mode) in keep.iter().enumerate() {
                 for i in 0..n {
-                    phi[i + j * n] = all.shapes[(i, j)];
+                    phi[i + j * n] = all.shapes[(i, mode)];
                 }
             }
             let mut mphi = vec![0.0; n * d];
@@ -357,8 +373,8 @@ pub(crate) fn build(
                     .map(|j| (0..n).map(|i| phi[i + j * n] * v[i]).sum())
                     .collect()
             };
-            let omega: Vec<f64> = omega_all[..d].to_vec();
-            let stiffness: Vec<f64> = all.eigenvalues[..d].to_vec();
+            let omega: Vec<f64> = keep.iter().map(|&j| omega_all[j]).collect();
+            let stiffness: Vec<f64> = keep.iter().map(|&j| all.eigenvalues[j]).collect();
             let mut c_elements = vec![0.0; d * d];
             for b in 0..d {
                 for a in 0..d {
@@ -376,8 +392,8 @@ pub(crate) fn build(
                 }
             }
             let mut c_modal = vec![0.0; d * d];
-            for j in rigid..d {
-                c_modal[j + j * d] = 2.0 * mode_damping(j - rigid) * omega[j];
+            for (j, &mode) in keep.iter().enumerate().skip(rigid) {
+                c_modal[j + j * d] = 2.0 * mode_damping(mode - rigid) * omega[j];
             }
             let damping = c_elements
                 .iter()
@@ -406,7 +422,7 @@ pub(crate) fn build(
             // Residual flexibility R = sum over the dropped elastic modes of phi phi^T / w^2.
             let mut resid_input = vec![0.0; nc];
             let mut resid_nl = vec![0.0; nc * p];
-            for j in d.max(rigid)..n {
+            for j in (rigid..n).filter(|j| !keep.contains(j)) {
                 let col = |v: &[f64]| -> f64 { (0..n).map(|i| all.shapes[(i, j)] * v[i]).sum() };
                 let l = all.eigenvalues[j];
                 let fin = col(&input_r) / l;
@@ -451,6 +467,7 @@ pub(crate) fn build(
                 measure,
                 measure_static,
                 bounds,
+                measure_norm: measure_norm.clone(),
                 highest_hz,
                 op: Operator::with_capacity(d, p),
             };
@@ -540,6 +557,7 @@ pub(crate) fn build(
                 measure,
                 measure_static: vec![0.0; nc],
                 bounds,
+                measure_norm: measure_norm.clone(),
                 highest_hz,
                 op: Operator::with_capacity(d, p),
             };
@@ -549,6 +567,63 @@ pub(crate) fn build(
             Ok(basis)
         }
     }
+}
+
+/// Smallest share of a closed switching coupling's static flexibility that a truncated basis
+/// must carry (see [`retained_modes`]).
+const CONTACT_FLEXIBILITY_SHARE: f64 = 0.5;
+
+/// The modes a pseudo-modal basis keeps (ascending): the lowest `count`, plus, for every
+/// switching coupling that is closed in `cfg` (clutch stage, mesh in contact), the dropped
+/// modes that carry most of its static flexibility `v^T K^+ v = sum (phi_k . v)^2 / w_k^2`
+/// until the kept ones carry at least [`CONTACT_FLEXIBILITY_SHARE`] of it.
+///
+/// Without them, a loose gear whose contact mode lies above the retained band while a mesh
+/// elsewhere is open (every free sub-system adds a rigid-body mode and pushes one more elastic
+/// mode out of a fixed count) has a contact measure orthogonal to the basis: it cannot deflect,
+/// and the measure-preserving projection at the switch divides by that vanishing projection.
+fn retained_modes(
+    asm: &Assembly,
+    cfg: &Configuration,
+    all: &modal::Modes,
+    rigid: usize,
+    count: usize,
+) -> Vec<usize> {
+    let n = all.eigenvalues.len();
+    let mut keep: Vec<usize> = (0..count).collect();
+    for (c, &state) in asm.couplings.iter().zip(&cfg.states) {
+        let closed = match (&c.law, state) {
+            (LawSpec::Backlash { .. }, State::Mesh(m)) => m != crate::laws::MeshState::Open,
+            (LawSpec::Clutch(_), _) => true,
+            _ => false,
+        };
+        if !closed {
+            continue;
+        }
+        let share: Vec<f64> = (0..n)
+            .map(|j| {
+                if j < rigid {
+                    return 0.0;
+                }
+                let m: f64 = c.reduced.iter().map(|&(r, a)| a * all.shapes[(r, j)]).sum();
+                m * m / all.eigenvalues[j]
+            })
+            .collect();
+        let total: f64 = share.iter().sum();
+        let mut kept: f64 = keep.iter().map(|&j| share[j]).sum();
+        while kept < CONTACT_FLEXIBILITY_SHARE * total {
+            let Some(best) = (rigid..n)
+                .filter(|j| !keep.contains(j))
+                .max_by(|&a, &b| share[a].total_cmp(&share[b]))
+            else {
+                break;
+            };
+            keep.push(best);
+            kept += share[best];
+        }
+    }
+    keep.sort_unstable();
+    keep
 }
 
 /// How many modes a pseudo-modal basis keeps.

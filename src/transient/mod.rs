@@ -1019,7 +1019,9 @@ impl Simulator {
                 let d = b.dim;
                 let col = &b.measure[coupling * d..(coupling + 1) * d];
                 let norm = dot(col, col);
-                if norm > 0.0 {
+                // A measure (almost) orthogonal to the basis cannot be restored (the basis
+                // selection keeps the modes of every closed coupling, so this is a guard).
+                if norm > 1e-6 * b.measure_norm[coupling] {
                     let (fq, fv) = ((before - after) / norm, (rate_before - rate_after) / norm);
                     for i in 0..d {
                         self.q[i] += fq * col[i];
