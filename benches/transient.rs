@@ -1,17 +1,29 @@
 //! 10 s of simulated time of the surging tip-in (scenario (a)) at a 1e-4 s step: pseudo-modal
-//! with 20 modes and the full-coordinate solver, measured in one run.
+//! with 20 modes and the full-coordinate solver, measured in one run. Each sample includes the
+//! assembly, the quasi-static initial state and the first entry (eigen solution) of every
+//! configuration; the `steps_only` variants time the 100 000 steps of a simulator that was
+//! set up and initialized outside the measurement (bases of later configurations are still
+//! built on first entry inside it).
 
-use criterion::{Criterion, criterion_group, criterion_main};
+use criterion::{BatchSize, Criterion, criterion_group, criterion_main};
 use driveline::model::Model;
 use driveline::transient::{Scenario, Simulator, SolverKind, SolverOptions};
 use std::hint::black_box;
 use std::path::PathBuf;
 
-fn simulate(model: &Model, scenario: &Scenario, options: &SolverOptions) -> f64 {
+fn prepared(model: &Model, scenario: &Scenario, options: &SolverOptions) -> Simulator {
     let mut sim = Simulator::new(model, options.clone()).unwrap();
-    let ex = &scenario.excitation;
-    sim.initialize(scenario.initial_rpm, ex.mean_at(0.0))
+    sim.initialize(scenario.initial_rpm, scenario.excitation.mean_at(0.0))
         .unwrap();
+    sim
+}
+
+fn simulate(model: &Model, scenario: &Scenario, options: &SolverOptions) -> f64 {
+    steps(prepared(model, scenario, options), scenario)
+}
+
+fn steps(mut sim: Simulator, scenario: &Scenario) -> f64 {
+    let ex = &scenario.excitation;
     let input = sim.assembly().input;
     for _ in 0..100_000 {
         let t = ex.torque(sim.time(), sim.angle(input));
@@ -40,6 +52,13 @@ fn bench(c: &mut Criterion) {
         };
         group.bench_function(name, |b| {
             b.iter(|| black_box(simulate(&model, &scenario, &options)))
+        });
+        group.bench_function(format!("{name}_steps_only"), |b| {
+            b.iter_batched(
+                || prepared(&model, &scenario, &options),
+                |sim| black_box(steps(sim, &scenario)),
+                BatchSize::PerIteration,
+            )
         });
     }
     group.finish();
