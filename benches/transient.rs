@@ -4,6 +4,15 @@
 //! configuration; the `steps_only` variants time the 100 000 steps of a simulator that was
 //! set up and initialized outside the measurement (bases of later configurations are still
 //! built on first entry inside it).
+//!
+//! Cost of a pseudo-modal step here (callgrind, ~8 000 instructions, ~1.3 us on the 2-core
+//! machine; d = 20 modes, p = 6 smooth forces, 7 switching couplings): Newton on the smooth
+//! forces ~3 000 (2.7 evaluations of 6 arctangents and of `E g`, 1.7 reduced solves: the clutch
+//! sits in the sticking band of its smoothed friction, so its force changes every step),
+//! crossing measures ~1 500, `S^-1 r` ~900, `B^T v` and `S^-1 B g` ~650, O(d) updates ~400,
+//! crossing-step operators ~250 on average. The damping `Phi^T C Phi` of the element dampers is
+//! full, so the step is not a per-mode recurrence; ~1 100 floating-point operations a step in
+//! baseline x86-64 (SSE2, no FMA) code put 100 ns a step out of reach.
 
 use criterion::{BatchSize, Criterion, criterion_group, criterion_main};
 use driveline::model::Model;
