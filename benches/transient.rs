@@ -1,17 +1,38 @@
 //! 10 s of simulated time of the surging tip-in (scenario (a)) at a 1e-4 s step: pseudo-modal
-//! with 20 modes and the full-coordinate solver, measured in one run.
+//! with 20 modes and the full-coordinate solver, measured in one run. Each sample includes the
+//! assembly, the quasi-static initial state and the first entry (eigen solution) of every
+//! configuration; the `steps_only` variants time the 100 000 steps of a simulator that was
+//! set up and initialized outside the measurement (bases of later configurations are still
+//! built on first entry inside it).
+//!
+//! Cost of a pseudo-modal step here (callgrind, ~8 000 instructions, ~1.3 us on the 2-core
+//! machine; d = 20 modes, p = 6 smooth forces, 7 switching couplings): Newton on the smooth
+//! forces ~3 000 (2.7 evaluations of 6 arctangents and of `E g`, 1.7 reduced solves: the clutch
+//! sits in the sticking band of its smoothed friction, so its force changes every step),
+//! crossing measures ~1 500, `S^-1 r` ~900, `B^T v` and `S^-1 B g` ~650, O(d) updates ~400,
+//! crossing-step operators ~250 on average. The damping `Phi^T C Phi` of the element dampers is
+//! full, so the step is not a per-mode recurrence; ~1 100 floating-point operations a step in
+//! baseline x86-64 (SSE2, no FMA) code put 100 ns a step out of reach.
 
-use criterion::{Criterion, criterion_group, criterion_main};
+use criterion::{BatchSize, Criterion, criterion_group, criterion_main};
 use driveline::model::Model;
 use driveline::transient::{Scenario, Simulator, SolverKind, SolverOptions};
 use std::hint::black_box;
 use std::path::PathBuf;
 
-fn simulate(model: &Model, scenario: &Scenario, options: &SolverOptions) -> f64 {
+fn prepared(model: &Model, scenario: &Scenario, options: &SolverOptions) -> Simulator {
     let mut sim = Simulator::new(model, options.clone()).unwrap();
-    let ex = &scenario.excitation;
-    sim.initialize(scenario.initial_rpm, ex.mean_at(0.0))
+    sim.initialize(scenario.initial_rpm, scenario.excitation.mean_at(0.0))
         .unwrap();
+    sim
+}
+
+fn simulate(model: &Model, scenario: &Scenario, options: &SolverOptions) -> f64 {
+    steps(prepared(model, scenario, options), scenario)
+}
+
+fn steps(mut sim: Simulator, scenario: &Scenario) -> f64 {
+    let ex = &scenario.excitation;
     let input = sim.assembly().input;
     for _ in 0..100_000 {
         let t = ex.torque(sim.time(), sim.angle(input));
@@ -40,6 +61,13 @@ fn bench(c: &mut Criterion) {
         };
         group.bench_function(name, |b| {
             b.iter(|| black_box(simulate(&model, &scenario, &options)))
+        });
+        group.bench_function(format!("{name}_steps_only"), |b| {
+            b.iter_batched(
+                || prepared(&model, &scenario, &options),
+                |sim| black_box(steps(sim, &scenario)),
+                BatchSize::PerIteration,
+            )
         });
     }
     group.finish();

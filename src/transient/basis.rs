@@ -53,18 +53,63 @@ impl Smooth {
                 smoothing: sigma,
             } => {
                 let z = sigma * w;
-                (amplitude * z.atan(), amplitude * sigma / (1.0 + z * z))
+                (amplitude * atan(z), amplitude * sigma / (1.0 + z * z))
             }
             Smooth::Road {
                 rolling,
                 aero,
                 smoothing,
-            } => (
-                crate::laws::road_load::force(rolling, aero, smoothing, w),
-                crate::laws::road_load::slope(rolling, aero, smoothing, w),
-            ),
+            } => {
+                // crate::laws::road_load::{force, slope} with one arctangent.
+                let z = smoothing * w;
+                let r = rolling * std::f64::consts::FRAC_2_PI;
+                (
+                    r * atan(z) + aero * w * w.abs(),
+                    r * smoothing / (1.0 + z * z) + 2.0 * aero * w.abs(),
+                )
+            }
         }
     }
+}
+
+/// `atan(x)` to about one ulp (Cephes `atan`: reduction to |x| <= 0.66 and a (4, 5) rational
+/// minimax approximation), inlined into the Newton iteration of a step; `f64::atan` of the
+/// system libm is a call costing several times more.
+#[inline]
+pub(crate) fn atan(x: f64) -> f64 {
+    const P: [f64; 5] = [
+        -8.750_608_600_031_904e-1,
+        -1.615_753_718_733_365e1,
+        -7.500_855_792_314_705e1,
+        -1.228_866_684_490_136_2e2,
+        -6.485_021_904_942_025e1,
+    ];
+    const Q: [f64; 5] = [
+        2.485_846_490_142_306_3e1,
+        1.650_270_098_316_988_6e2,
+        4.328_810_604_912_902_7e2,
+        4.853_903_996_359_137e2,
+        1.945_506_571_482_614e2,
+    ];
+    const T3P8: f64 = 2.414_213_562_373_095; // tan(3 pi / 8)
+    const MOREBITS: f64 = 6.123_233_995_736_766e-17; // pi/2 - f64(pi/2)
+    let a = x.abs();
+    let (base, r, extra) = if a > T3P8 {
+        (std::f64::consts::FRAC_PI_2, -1.0 / a, MOREBITS)
+    } else if a <= 0.66 {
+        (0.0, a, 0.0)
+    } else {
+        (
+            std::f64::consts::FRAC_PI_4,
+            (a - 1.0) / (a + 1.0),
+            0.5 * MOREBITS,
+        )
+    };
+    let z = r * r;
+    let num = (((P[0] * z + P[1]) * z + P[2]) * z + P[3]) * z + P[4];
+    let den = ((((z + Q[0]) * z + Q[1]) * z + Q[2]) * z + Q[3]) * z + Q[4];
+    let y = base + (r * (z * num / den) + r + extra);
+    if x.is_nan() { x } else { y.copysign(x) }
 }
 
 /// What a smooth term acts on: a coupling's measure or a road-loaded coordinate.
@@ -122,13 +167,14 @@ pub(crate) fn source_vector(asm: &Assembly, source: SmoothSource) -> Vec<f64> {
     v
 }
 
-/// The Newmark (average acceleration) operator of one step length `h`:
-/// `S = M + h/2 C + h^2/4 K`, its inverse, `S^-1 B` and `E = h/2 B^T S^-1 B`.
+/// The Newmark (average acceleration) operator of one step length `h`, in the velocity form
+/// of the step (`S v1 = M vp + h/2 (f - K (q0 + h/2 v0)) - h/2 B g1`, `S = M + h/2 C +
+/// h^2/4 K`): `S^-1`, `h/2 S^-1 B` and `E = h/2 B^T S^-1 B`.
 #[derive(Debug, Clone)]
 pub(crate) struct Operator {
     pub h: f64,
     pub sinv: Vec<f64>,
-    pub sinv_b: Vec<f64>,
+    pub sinv_b_h: Vec<f64>,
     pub e: Vec<f64>,
 }
 
@@ -138,7 +184,7 @@ impl Operator {
         Operator {
             h: f64::NAN,
             sinv: vec![0.0; d * d],
-            sinv_b: vec![0.0; d * p],
+            sinv_b_h: vec![0.0; d * p],
             e: vec![0.0; p * p],
         }
     }
@@ -168,23 +214,22 @@ impl Operator {
                 s[idx] = m + 0.5 * h * basis.damping[idx] + 0.25 * h * h * k;
             }
         }
-        spd_inverse(s, d, &mut self.sinv[..d * d])
-            .map_err(|_| TransientError::Singular { step: h })?;
+        let sinv = &mut self.sinv[..d * d];
+        spd_inverse(s, d, sinv).map_err(|_| TransientError::Singular { step: h })?;
         for j in 0..p {
             let (col, out) = (
                 &basis.nl[j * d..(j + 1) * d],
-                &mut self.sinv_b[j * d..(j + 1) * d],
+                &mut self.sinv_b_h[j * d..(j + 1) * d],
             );
-            matvec(&self.sinv[..d * d], d, d, col, out);
+            matvec(sinv, d, d, col, out);
+            out.iter_mut().for_each(|x| *x *= 0.5 * h);
         }
         for j in 0..p {
             for i in 0..p {
-                self.e[i + j * p] = 0.5
-                    * h
-                    * super::dense::dot(
-                        &basis.nl[i * d..(i + 1) * d],
-                        &self.sinv_b[j * d..(j + 1) * d],
-                    );
+                self.e[i + j * p] = super::dense::dot(
+                    &basis.nl[i * d..(i + 1) * d],
+                    &self.sinv_b_h[j * d..(j + 1) * d],
+                );
             }
         }
         self.h = h;
@@ -226,6 +271,11 @@ pub(crate) struct Basis {
     /// Measure columns of every coupling (d x couplings) and their value at `q = 0`.
     pub measure: Vec<f64>,
     pub measure_static: Vec<f64>,
+    /// Range of each coupling's measure in which its state holds ([`crate::laws::interval`]).
+    pub bounds: Vec<(f64, f64)>,
+    /// `v^T M^-1 v` of each coupling's measure (the squared norm of its column when every
+    /// mode is kept).
+    pub measure_norm: Vec<f64>,
     /// Residual flexibility of the dropped modes (pseudo-modal; zero when every mode is kept):
     /// per coupling, the static measure of a unit input torque, and (couplings x p, row-major)
     /// of a unit force of each smooth term (mode-acceleration correction of the measures).
@@ -279,6 +329,24 @@ pub(crate) fn build(
     };
     let mut input_r = vec![0.0; n];
     asm.reduce_force(asm.input, 1.0, &mut input_r);
+    let measure_norm: Vec<f64> = asm
+        .couplings
+        .iter()
+        .map(|c| {
+            (0..n)
+                .map(|j| {
+                    let m: f64 = c.reduced.iter().map(|&(r, a)| a * all.shapes[(r, j)]).sum();
+                    m * m
+                })
+                .sum()
+        })
+        .collect();
+    let bounds: Vec<(f64, f64)> = asm
+        .couplings
+        .iter()
+        .zip(&cfg.states)
+        .map(|(c, &st)| crate::laws::interval(&c.law, st))
+        .collect();
 
     match kind {
         SolverKind::PseudoModal => {
@@ -286,11 +354,12 @@ pub(crate) fn build(
                 .count(&all.frequencies_hz())
                 .max(rigid.min(n))
                 .min(n);
-            let d = count;
+            let keep = retained_modes(asm, cfg, &all, rigid, count);
+            let d = keep.len();
             let mut phi = vec![0.0; n * d];
-            for j in 0..d {
+            for (j, &mode) in keep.iter().enumerate() {
                 for i in 0..n {
-                    phi[i + j * n] = all.shapes[(i, j)];
+                    phi[i + j * n] = all.shapes[(i, mode)];
                 }
             }
             let mut mphi = vec![0.0; n * d];
@@ -304,8 +373,8 @@ pub(crate) fn build(
                     .map(|j| (0..n).map(|i| phi[i + j * n] * v[i]).sum())
                     .collect()
             };
-            let omega: Vec<f64> = omega_all[..d].to_vec();
-            let stiffness: Vec<f64> = all.eigenvalues[..d].to_vec();
+            let omega: Vec<f64> = keep.iter().map(|&j| omega_all[j]).collect();
+            let stiffness: Vec<f64> = keep.iter().map(|&j| all.eigenvalues[j]).collect();
             let mut c_elements = vec![0.0; d * d];
             for b in 0..d {
                 for a in 0..d {
@@ -323,8 +392,8 @@ pub(crate) fn build(
                 }
             }
             let mut c_modal = vec![0.0; d * d];
-            for j in rigid..d {
-                c_modal[j + j * d] = 2.0 * mode_damping(j - rigid) * omega[j];
+            for (j, &mode) in keep.iter().enumerate().skip(rigid) {
+                c_modal[j + j * d] = 2.0 * mode_damping(mode - rigid) * omega[j];
             }
             let damping = c_elements
                 .iter()
@@ -353,7 +422,7 @@ pub(crate) fn build(
             // Residual flexibility R = sum over the dropped elastic modes of phi phi^T / w^2.
             let mut resid_input = vec![0.0; nc];
             let mut resid_nl = vec![0.0; nc * p];
-            for j in d.max(rigid)..n {
+            for j in (rigid..n).filter(|j| !keep.contains(j)) {
                 let col = |v: &[f64]| -> f64 { (0..n).map(|i| all.shapes[(i, j)] * v[i]).sum() };
                 let l = all.eigenvalues[j];
                 let fin = col(&input_r) / l;
@@ -397,6 +466,8 @@ pub(crate) fn build(
                     .collect(),
                 measure,
                 measure_static,
+                bounds,
+                measure_norm: measure_norm.clone(),
                 highest_hz,
                 op: Operator::with_capacity(d, p),
             };
@@ -485,6 +556,8 @@ pub(crate) fn build(
                     .collect(),
                 measure,
                 measure_static: vec![0.0; nc],
+                bounds,
+                measure_norm: measure_norm.clone(),
                 highest_hz,
                 op: Operator::with_capacity(d, p),
             };
@@ -494,6 +567,63 @@ pub(crate) fn build(
             Ok(basis)
         }
     }
+}
+
+/// Smallest share of a closed switching coupling's static flexibility that a truncated basis
+/// must carry (see [`retained_modes`]).
+const CONTACT_FLEXIBILITY_SHARE: f64 = 0.5;
+
+/// The modes a pseudo-modal basis keeps (ascending): the lowest `count`, plus, for every
+/// switching coupling that is closed in `cfg` (clutch stage, mesh in contact), the dropped
+/// modes that carry most of its static flexibility `v^T K^+ v = sum (phi_k . v)^2 / w_k^2`
+/// until the kept ones carry at least [`CONTACT_FLEXIBILITY_SHARE`] of it.
+///
+/// Without them, a loose gear whose contact mode lies above the retained band while a mesh
+/// elsewhere is open (every free sub-system adds a rigid-body mode and pushes one more elastic
+/// mode out of a fixed count) has a contact measure orthogonal to the basis: it cannot deflect,
+/// and the measure-preserving projection at the switch divides by that vanishing projection.
+fn retained_modes(
+    asm: &Assembly,
+    cfg: &Configuration,
+    all: &modal::Modes,
+    rigid: usize,
+    count: usize,
+) -> Vec<usize> {
+    let n = all.eigenvalues.len();
+    let mut keep: Vec<usize> = (0..count).collect();
+    for (c, &state) in asm.couplings.iter().zip(&cfg.states) {
+        let closed = match (&c.law, state) {
+            (LawSpec::Backlash { .. }, State::Mesh(m)) => m != crate::laws::MeshState::Open,
+            (LawSpec::Clutch(_), _) => true,
+            _ => false,
+        };
+        if !closed {
+            continue;
+        }
+        let share: Vec<f64> = (0..n)
+            .map(|j| {
+                if j < rigid {
+                    return 0.0;
+                }
+                let m: f64 = c.reduced.iter().map(|&(r, a)| a * all.shapes[(r, j)]).sum();
+                m * m / all.eigenvalues[j]
+            })
+            .collect();
+        let total: f64 = share.iter().sum();
+        let mut kept: f64 = keep.iter().map(|&j| share[j]).sum();
+        while kept < CONTACT_FLEXIBILITY_SHARE * total {
+            let Some(best) = (rigid..n)
+                .filter(|j| !keep.contains(j))
+                .max_by(|&a, &b| share[a].total_cmp(&share[b]))
+            else {
+                break;
+            };
+            keep.push(best);
+            kept += share[best];
+        }
+    }
+    keep.sort_unstable();
+    keep
 }
 
 /// How many modes a pseudo-modal basis keeps.
@@ -515,5 +645,25 @@ impl Retained {
             Retained::UpTo(f) => below(f),
             Retained::Both(n, f) => n.min(below(f)),
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    #[test]
+    fn fast_atan_matches_the_library_to_two_ulp() {
+        let mut worst = 0.0f64;
+        for k in 0..200_001 {
+            // Log-spaced over 1e-8 .. 1e8, both signs, and the reduction boundaries.
+            let x = 10f64.powf(-8.0 + 16.0 * k as f64 / 200_000.0);
+            for v in [x, -x, 0.66, 0.66f64.next_up(), 2.414_213_562_373_095] {
+                let (a, b) = (super::atan(v), v.atan());
+                worst = worst.max((a - b).abs() / (f64::EPSILON * b.abs()));
+            }
+        }
+        assert!(worst <= 2.0, "worst error {worst} ulp");
+        assert_eq!(super::atan(0.0), 0.0);
+        assert_eq!(super::atan(f64::INFINITY), std::f64::consts::FRAC_PI_2);
+        assert!(super::atan(f64::NAN).is_nan());
     }
 }
