@@ -532,20 +532,7 @@ impl Simulator {
         let mut xd = vec![0.0; n];
         self.to_full(&self.q, &mut x, true);
         self.to_full(&self.v, &mut xd, false);
-        let mut kinetic = 0.0;
-        for &(i, j, m) in &self.assembly.mass_reduced {
-            kinetic += 0.5 * xd[i] * m * xd[j];
-        }
-        e.kinetic = kinetic;
-        e.strain = self
-            .assembly
-            .couplings
-            .iter()
-            .map(|c| {
-                let d: f64 = c.reduced.iter().map(|&(r, a)| a * x[r]).sum();
-                laws::potential(&c.law, d)
-            })
-            .sum();
+        (e.kinetic, e.strain) = mechanical_energy(&self.assembly, &x, &xd);
         e
     }
 
@@ -1007,14 +994,27 @@ impl Simulator {
                 self.to_full(&self.q, &mut x, true);
                 self.to_full(&self.v, &mut xd, false);
                 let (before, rate_before) = self.measure(coupling);
+                let (kinetic, strain) = mechanical_energy(&self.assembly, &x[..n], &xd[..n]);
+                let reference = kinetic + strain;
                 self.enter(&key)?;
                 self.set_full_state(&x[..n], &xd[..n]);
+                // Energy of the plain M-orthogonal projection (in the linear pieces of the new
+                // configuration it does not exceed the reference: the retained modes are M-
+                // and K-orthogonal, the dropped ones only carry energy away).
+                self.to_full(&self.q, &mut x, true);
+                self.to_full(&self.v, &mut xd, false);
+                let (kinetic, strain) = mechanical_energy(&self.assembly, &x[..n], &xd[..n]);
+                let projected = kinetic + strain;
                 self.ws.x = x;
                 self.ws.xd = xd;
                 // A truncated basis does not represent the old state exactly: restore the
                 // switching measure and its rate by the smallest change of the coordinates,
                 // so that the crossing just located is not undone by the projection (zero
-                // when every mode is retained).
+                // when every mode is retained). When the measure is poorly represented in
+                // the new basis (a stiff local mode dropped, |col| small) that change is
+                // large and, repeated at every switch of a chattering mesh, pumps energy in:
+                // only the part of it that does not raise the kinetic + strain energy above
+                // the state's before the switch is applied.
                 let (after, rate_after) = self.measure(coupling);
                 let b = &self.bases[self.current];
                 let d = b.dim;
@@ -1022,9 +1022,21 @@ impl Simulator {
                 let norm = dot(col, col);
                 if norm > 0.0 {
                     let (fq, fv) = ((before - after) / norm, (rate_before - rate_after) / norm);
+                    // Energy along the correction: E(l) = E(0) + l slope + l^2 curv (identity
+                    // mass, diagonal stiffness w^2; exact while the couplings stay in the
+                    // pieces of the new configuration).
+                    let (mut slope, mut curv) = (0.0, 0.0);
                     for i in 0..d {
-                        self.q[i] += fq * col[i];
-                        self.v[i] += fv * col[i];
+                        let (dq, dv) = (fq * col[i], fv * col[i]);
+                        let k = b.stiffness[i];
+                        slope += self.v[i] * dv + k * self.q[i] * dq;
+                        curv += 0.5 * (dv * dv + k * dq * dq);
+                    }
+                    let room = reference.max(projected) - projected;
+                    let scale = energy_limited_step(slope, curv, room);
+                    for i in 0..d {
+                        self.q[i] += scale * fq * col[i];
+                        self.v[i] += scale * fv * col[i];
                     }
                 }
             }
@@ -1033,6 +1045,46 @@ impl Simulator {
         self.recompute_acceleration();
         Ok(())
     }
+}
+
+/// Kinetic and strain energy (piecewise characteristics, preloads included) of a state in
+/// full reduced coordinates.
+fn mechanical_energy(asm: &Assembly, x: &[f64], xd: &[f64]) -> (f64, f64) {
+    let mut kinetic = 0.0;
+    for &(i, j, m) in &asm.mass_reduced {
+        kinetic += 0.5 * xd[i] * m * xd[j];
+    }
+    let strain = asm
+        .couplings
+        .iter()
+        .map(|c| {
+            let d: f64 = c.reduced.iter().map(|&(r, a)| a * x[r]).sum();
+            laws::potential(&c.law, d)
+        })
+        .sum();
+    (kinetic, strain)
+}
+
+/// The largest `l` in [0, 1] with `slope l + curv l^2 <= room` (`curv >= 0`, `room >= 0`).
+fn energy_limited_step(slope: f64, curv: f64, room: f64) -> f64 {
+    if slope + curv <= room {
+        return 1.0;
+    }
+    if curv <= 0.0 {
+        return if slope > 0.0 {
+            (room / slope).min(1.0)
+        } else {
+            1.0
+        };
+    }
+    // Positive root of curv l^2 + slope l - room = 0 (room >= 0: one root >= 0).
+    let disc = (slope * slope + 4.0 * curv * room).max(0.0);
+    let root = if slope >= 0.0 {
+        2.0 * room / (slope + disc.sqrt())
+    } else {
+        (-slope + disc.sqrt()) / (2.0 * curv)
+    };
+    root.clamp(0.0, 1.0)
 }
 
 fn state_fits(law: &LawSpec, state: State) -> bool {
@@ -1096,5 +1148,17 @@ mod tests {
         assert!((s - 0.5).abs() < 1e-15);
         // Linear: root at 0.25.
         assert!((super::crossing(-1.0, 4.0, 3.0, 4.0) - 0.25).abs() < 1e-15);
+    }
+
+    #[test]
+    fn energy_limited_step_stays_within_the_room() {
+        // A correction that lowers the energy is applied in full.
+        assert_eq!(super::energy_limited_step(-3.0, 1.0, 0.0), 1.0);
+        // 2 l + 2 l^2 <= 1.5: l = 0.5 exactly.
+        assert!((super::energy_limited_step(2.0, 2.0, 1.5) - 0.5).abs() < 1e-15);
+        // -1 l + 4 l^2 <= 0: l = 0.25 (the energy first falls, then rises back).
+        assert!((super::energy_limited_step(-1.0, 4.0, 0.0) - 0.25).abs() < 1e-15);
+        // No room and rising energy: nothing applied.
+        assert_eq!(super::energy_limited_step(1.0, 1.0, 0.0), 0.0);
     }
 }
