@@ -13,9 +13,10 @@ use std::time::{Duration, Instant};
 const RPM: f64 = 2000.0;
 const CYCLE: u64 = 1000;
 
-/// Engine torque at communication step `k`: 20 N·m mean with a 5 Hz swing of ±20 N·m.
+/// Engine torque at communication step `k`: 60 N·m mean with a 5 Hz swing of ±20 N·m (the
+/// clutch stays in its main stage; near zero torque it chatters across its preload band).
 fn torque(k: u64) -> f64 {
-    20.0 + 20.0 * (2.0 * std::f64::consts::PI * 5.0 * (k % CYCLE) as f64 * 1e-3).sin()
+    60.0 + 20.0 * (2.0 * std::f64::consts::PI * 5.0 * (k % CYCLE) as f64 * 1e-3).sin()
 }
 
 fn bench(c: &mut Criterion) {

@@ -1,6 +1,6 @@
 """fmpy's per-step cost on the Driveline FMU: time per communication step through fmpy (set the
 torque input, doStep of 1 ms, get 8 outputs) at the operating point of benches/fmu.rs (2000 rpm,
-20 N.m mean with a 5 Hz swing of +-20 N.m, a fresh instance every 1000 steps, not timed).
+60 N.m mean with a 5 Hz swing of +-20 N.m, a fresh instance every 1000 steps, not timed).
 fmpy's own overhead is this time minus the FMU's doStep cost that `cargo bench --bench fmu`
 measures. Usage: python bench_fmpy.py [REPEATS]"""
 import math
@@ -14,7 +14,7 @@ CYCLE = 1000
 
 
 def torque(k):
-    return 20.0 + 20.0 * math.sin(2.0 * math.pi * 5.0 * (k % CYCLE) * 1e-3)
+    return 60.0 + 20.0 * math.sin(2.0 * math.pi * 5.0 * (k % CYCLE) * 1e-3)
 
 
 repeats = int(sys.argv[1]) if len(sys.argv) > 1 else 7
