@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="compact_fwd_car" guid="{6cbdc3ed-c8e3-9255-dda5-17a18791055c}" description="Compact FWD car (Renault Megane class), 2nd gear, two-shaft gearbox, unequal drive shafts, tyres and chassis" generationTool="Driveline fmu-build 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="compact_fwd_car" guid="{f17d7170-3734-fda9-79e4-f4dade729624}" description="Compact FWD car (Renault Megane class), 2nd gear, two-shaft gearbox, unequal drive shafts, tyres and chassis" generationTool="Driveline fmu-build 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="Driveline" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="s">

@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="3.0" modelName="compact_fwd_car" instantiationToken="{6cbdc3ed-c8e3-9255-dda5-17a18791055c}" description="Compact FWD car (Renault Megane class), 2nd gear, two-shaft gearbox, unequal drive shafts, tyres and chassis" generationTool="Driveline fmu-build 0.1.0" variableNamingConvention="structured">
+<fmiModelDescription fmiVersion="3.0" modelName="compact_fwd_car" instantiationToken="{f17d7170-3734-fda9-79e4-f4dade729624}" description="Compact FWD car (Renault Megane class), 2nd gear, two-shaft gearbox, unequal drive shafts, tyres and chassis" generationTool="Driveline fmu-build 0.1.0" variableNamingConvention="structured">
   <CoSimulation modelIdentifier="Driveline" canHandleVariableCommunicationStepSize="true" canGetAndSetFMUState="true" canSerializeFMUState="true" providesDirectionalDerivatives="false" providesAdjointDerivatives="false" canBeInstantiatedOnlyOncePerProcess="false" maxOutputDerivativeOrder="0" hasEventMode="false" providesIntermediateUpdate="false" canReturnEarlyAfterIntermediateUpdate="false"/>
   <UnitDefinitions>
     <Unit name="s">

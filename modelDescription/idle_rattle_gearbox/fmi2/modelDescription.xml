@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="idle_rattle_gearbox" guid="{93a065ad-7457-3c20-2bfc-1d23d6bbee1d}" description="Neutral two-shaft gearbox at idle: flywheel, clutch damper, input shaft pinions, two loose gears with backlash and drag, countershaft with drag to ground" generationTool="Driveline fmu-build 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="idle_rattle_gearbox" guid="{8998174c-5b7f-71d8-8c14-9e981ebdf789}" description="Neutral two-shaft gearbox at idle: flywheel, clutch damper, input shaft pinions, two loose gears with backlash and drag, countershaft with drag to ground" generationTool="Driveline fmu-build 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="Driveline" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="s">

@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="3.0" modelName="idle_rattle_gearbox" instantiationToken="{93a065ad-7457-3c20-2bfc-1d23d6bbee1d}" description="Neutral two-shaft gearbox at idle: flywheel, clutch damper, input shaft pinions, two loose gears with backlash and drag, countershaft with drag to ground" generationTool="Driveline fmu-build 0.1.0" variableNamingConvention="structured">
+<fmiModelDescription fmiVersion="3.0" modelName="idle_rattle_gearbox" instantiationToken="{8998174c-5b7f-71d8-8c14-9e981ebdf789}" description="Neutral two-shaft gearbox at idle: flywheel, clutch damper, input shaft pinions, two loose gears with backlash and drag, countershaft with drag to ground" generationTool="Driveline fmu-build 0.1.0" variableNamingConvention="structured">
   <CoSimulation modelIdentifier="Driveline" canHandleVariableCommunicationStepSize="true" canGetAndSetFMUState="true" canSerializeFMUState="true" providesDirectionalDerivatives="false" providesAdjointDerivatives="false" canBeInstantiatedOnlyOncePerProcess="false" maxOutputDerivativeOrder="0" hasEventMode="false" providesIntermediateUpdate="false" canReturnEarlyAfterIntermediateUpdate="false"/>
   <UnitDefinitions>
     <Unit name="s">

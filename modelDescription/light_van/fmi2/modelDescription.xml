@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="light_van" guid="{45a4949e-c812-4f27-6843-fe1a6b55aefc}" description="Light FWD van (Renault Master class), 1st gear, one-piece left and two-piece right drive shaft with Hooke&apos;s joints" generationTool="Driveline fmu-build 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="light_van" guid="{89dd727c-59f8-615f-a06d-28a7c8d7e7b8}" description="Light FWD van (Renault Master class), 1st gear, one-piece left and two-piece right drive shaft with Hooke&apos;s joints" generationTool="Driveline fmu-build 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="Driveline" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="s">

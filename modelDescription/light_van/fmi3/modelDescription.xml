@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="3.0" modelName="light_van" instantiationToken="{45a4949e-c812-4f27-6843-fe1a6b55aefc}" description="Light FWD van (Renault Master class), 1st gear, one-piece left and two-piece right drive shaft with Hooke&apos;s joints" generationTool="Driveline fmu-build 0.1.0" variableNamingConvention="structured">
+<fmiModelDescription fmiVersion="3.0" modelName="light_van" instantiationToken="{89dd727c-59f8-615f-a06d-28a7c8d7e7b8}" description="Light FWD van (Renault Master class), 1st gear, one-piece left and two-piece right drive shaft with Hooke&apos;s joints" generationTool="Driveline fmu-build 0.1.0" variableNamingConvention="structured">
   <CoSimulation modelIdentifier="Driveline" canHandleVariableCommunicationStepSize="true" canGetAndSetFMUState="true" canSerializeFMUState="true" providesDirectionalDerivatives="false" providesAdjointDerivatives="false" canBeInstantiatedOnlyOncePerProcess="false" maxOutputDerivativeOrder="0" hasEventMode="false" providesIntermediateUpdate="false" canReturnEarlyAfterIntermediateUpdate="false"/>
   <UnitDefinitions>
     <Unit name="s">

@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="paper_test_rig" guid="{f71e435c-9079-ab5e-526c-6d39f3637919}" description="Paper test rig (fig. 10): exciter, flywheel, clutch, three-shaft five-speed gearbox in 4th, drive shaft, wheel inertia, mechanical low-pass filter" generationTool="Driveline fmu-build 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="paper_test_rig" guid="{b3bb4f47-0dba-aa56-d957-31f5768daba9}" description="Paper test rig (fig. 10): exciter, flywheel, clutch, three-shaft five-speed gearbox in 4th, drive shaft, wheel inertia, mechanical low-pass filter" generationTool="Driveline fmu-build 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="Driveline" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="s">

@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="3.0" modelName="paper_test_rig" instantiationToken="{f71e435c-9079-ab5e-526c-6d39f3637919}" description="Paper test rig (fig. 10): exciter, flywheel, clutch, three-shaft five-speed gearbox in 4th, drive shaft, wheel inertia, mechanical low-pass filter" generationTool="Driveline fmu-build 0.1.0" variableNamingConvention="structured">
+<fmiModelDescription fmiVersion="3.0" modelName="paper_test_rig" instantiationToken="{b3bb4f47-0dba-aa56-d957-31f5768daba9}" description="Paper test rig (fig. 10): exciter, flywheel, clutch, three-shaft five-speed gearbox in 4th, drive shaft, wheel inertia, mechanical low-pass filter" generationTool="Driveline fmu-build 0.1.0" variableNamingConvention="structured">
   <CoSimulation modelIdentifier="Driveline" canHandleVariableCommunicationStepSize="true" canGetAndSetFMUState="true" canSerializeFMUState="true" providesDirectionalDerivatives="false" providesAdjointDerivatives="false" canBeInstantiatedOnlyOncePerProcess="false" maxOutputDerivativeOrder="0" hasEventMode="false" providesIntermediateUpdate="false" canReturnEarlyAfterIntermediateUpdate="false"/>
   <UnitDefinitions>
     <Unit name="s">
