@@ -5,7 +5,7 @@
 use super::slave::{SlaveError, Status};
 use super::variables::VarType;
 use super::{
-    Call, Fmi2Logger, FmuStateBox, Instance, Logger, c_str, guard, instantiate_slave,
+    Call, Fmi2Logger, Instance, Logger, c_str, fmu_state, guard, instantiate_slave,
     log_without_instance, null_argument, path_from_file_uri, phase, slice, slice_mut,
 };
 use std::ffi::{c_char, c_int, c_uint, c_void};
@@ -372,16 +372,8 @@ pub unsafe extern "C" fn fmi2SetString(
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi2GetFMUstate(c: Component, state: *mut *mut c_void) -> Fmi2Status {
     with(c, Call::FmuState, "fmi2GetFMUstate", |i| {
-        // SAFETY: a single writable handle by the contract.
-        let handle = unsafe { slice_mut(state, 1) }.ok_or(null_argument("FMUstate"))?;
-        let snapshot = i.slave.snapshot();
-        if handle[0].is_null() {
-            handle[0] = FmuStateBox::into_raw(snapshot);
-        } else {
-            // SAFETY: a non-null handle is a state of this FMU by the contract (magic-checked).
-            unsafe { FmuStateBox::get(handle[0]) }?.state = snapshot;
-        }
-        Ok(Status::Ok)
+        // SAFETY: a single writable handle that is null or a live state, by the contract.
+        unsafe { fmu_state::get(i, state, "FMUstate") }
     })
 }
 
@@ -392,16 +384,8 @@ pub unsafe extern "C" fn fmi2GetFMUstate(c: Component, state: *mut *mut c_void) 
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi2SetFMUstate(c: Component, state: *mut c_void) -> Fmi2Status {
     with(c, Call::FmuState, "fmi2SetFMUstate", |i| {
-        // SAFETY: a live state by the contract (magic-checked).
-        let s = unsafe { FmuStateBox::get(state) }?;
-        i.slave.restore(&s.state)?;
-        i.phase = if i.slave.is_initialized() {
-            phase::STEP_COMPLETE
-        } else {
-            phase::INSTANTIATED
-        };
-        i.last_successful_time = i.slave.time();
-        Ok(Status::Ok)
+        // SAFETY: a live state of this FMU by the contract (magic-checked).
+        unsafe { fmu_state::set(i, state) }
     })
 }
 
@@ -412,16 +396,8 @@ pub unsafe extern "C" fn fmi2SetFMUstate(c: Component, state: *mut c_void) -> Fm
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi2FreeFMUstate(c: Component, state: *mut *mut c_void) -> Fmi2Status {
     with(c, Call::FmuState, "fmi2FreeFMUstate", |_| {
-        // SAFETY: a single writable handle by the contract.
-        let Some(handle) = (unsafe { slice_mut(state, 1) }) else {
-            return Ok(Status::Ok);
-        };
-        if !handle[0].is_null() {
-            // SAFETY: a live state, not used after this call.
-            unsafe { FmuStateBox::free(handle[0]) }?;
-            handle[0] = std::ptr::null_mut();
-        }
-        Ok(Status::Ok)
+        // SAFETY: a handle that is null or a live state, by the contract.
+        unsafe { fmu_state::free(state) }
     })
 }
 
@@ -436,12 +412,8 @@ pub unsafe extern "C" fn fmi2SerializedFMUstateSize(
     size: *mut usize,
 ) -> Fmi2Status {
     with(c, Call::FmuState, "fmi2SerializedFMUstateSize", |_| {
-        // SAFETY: a live state by the contract.
-        let s = unsafe { FmuStateBox::get(state) }?;
-        // SAFETY: one writable element.
-        let out = unsafe { slice_mut(size, 1) }.ok_or(null_argument("size"))?;
-        out[0] = s.state.to_bytes().len();
-        Ok(Status::Ok)
+        // SAFETY: a live state and a writable size, by the contract.
+        unsafe { fmu_state::size(state, size) }
     })
 }
 
@@ -457,19 +429,8 @@ pub unsafe extern "C" fn fmi2SerializeFMUstate(
     size: usize,
 ) -> Fmi2Status {
     with(c, Call::FmuState, "fmi2SerializeFMUstate", |_| {
-        // SAFETY: a live state by the contract.
-        let bytes = unsafe { FmuStateBox::get(state) }?.state.to_bytes();
-        if bytes.len() != size {
-            return Err(SlaveError::BadArgument(format!(
-                "size = {size}, the serialized state has {} bytes",
-                bytes.len()
-            )));
-        }
-        // SAFETY: `size` writable bytes by the contract.
-        let out = unsafe { slice_mut(buffer as *mut u8, size) }
-            .ok_or(null_argument("serializedState"))?;
-        out.copy_from_slice(&bytes);
-        Ok(Status::Ok)
+        // SAFETY: a live state and `size` writable bytes, by the contract.
+        unsafe { fmu_state::serialize(state, buffer as *mut u8, size) }
     })
 }
 
@@ -485,19 +446,8 @@ pub unsafe extern "C" fn fmi2DeSerializeFMUstate(
     state: *mut *mut c_void,
 ) -> Fmi2Status {
     with(c, Call::FmuState, "fmi2DeSerializeFMUstate", |_| {
-        // SAFETY: `size` bytes by the contract.
-        let bytes =
-            unsafe { slice(buffer as *const u8, size) }.ok_or(null_argument("serializedState"))?;
-        // SAFETY: one writable handle.
-        let handle = unsafe { slice_mut(state, 1) }.ok_or(null_argument("FMUstate"))?;
-        let s = super::slave::SlaveState::from_bytes(bytes)?;
-        if handle[0].is_null() {
-            handle[0] = FmuStateBox::into_raw(s);
-        } else {
-            // SAFETY: a state of this FMU by the contract (magic-checked).
-            unsafe { FmuStateBox::get(handle[0]) }?.state = s;
-        }
-        Ok(Status::Ok)
+        // SAFETY: `size` readable bytes and one writable handle, by the contract.
+        unsafe { fmu_state::deserialize(buffer as *const u8, size, state, "FMUstate") }
     })
 }
 

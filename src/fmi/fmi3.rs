@@ -3,10 +3,10 @@
 //! function checks its arguments and hands on to [`Slave`](super::slave::Slave) through
 //! [`guard`].
 
-use super::slave::{SlaveError, SlaveState, Status};
+use super::slave::{SlaveError, Status};
 use super::variables::VarType;
 use super::{
-    Call, Fmi3Logger, FmuStateBox, Instance, Logger, c_str, guard, instantiate_slave,
+    Call, Fmi3Logger, Instance, Logger, c_str, fmu_state, guard, instantiate_slave,
     log_without_instance, null_argument, phase, slice, slice_mut,
 };
 use std::ffi::{c_char, c_int, c_uint, c_void};
@@ -388,16 +388,8 @@ no_variables!(fmi3SetClock, Call::SetValues, "Clock", v: *const bool);
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi3GetFMUState(c: Inst, state: *mut *mut c_void) -> Fmi3Status {
     with(c, Call::FmuState, "fmi3GetFMUState", |i| {
-        // SAFETY: one writable handle by the contract.
-        let handle = unsafe { slice_mut(state, 1) }.ok_or(null_argument("FMUState"))?;
-        let snapshot = i.slave.snapshot();
-        if handle[0].is_null() {
-            handle[0] = FmuStateBox::into_raw(snapshot);
-        } else {
-            // SAFETY: a state of this FMU by the contract (magic-checked).
-            unsafe { FmuStateBox::get(handle[0]) }?.state = snapshot;
-        }
-        Ok(Status::Ok)
+        // SAFETY: a single writable handle that is null or a live state, by the contract.
+        unsafe { fmu_state::get(i, state, "FMUState") }
     })
 }
 
@@ -408,16 +400,8 @@ pub unsafe extern "C" fn fmi3GetFMUState(c: Inst, state: *mut *mut c_void) -> Fm
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi3SetFMUState(c: Inst, state: *mut c_void) -> Fmi3Status {
     with(c, Call::FmuState, "fmi3SetFMUState", |i| {
-        // SAFETY: a live state by the contract (magic-checked).
-        let s = unsafe { FmuStateBox::get(state) }?;
-        i.slave.restore(&s.state)?;
-        i.phase = if i.slave.is_initialized() {
-            phase::STEP_COMPLETE
-        } else {
-            phase::INSTANTIATED
-        };
-        i.last_successful_time = i.slave.time();
-        Ok(Status::Ok)
+        // SAFETY: a live state of this FMU by the contract (magic-checked).
+        unsafe { fmu_state::set(i, state) }
     })
 }
 
@@ -428,16 +412,8 @@ pub unsafe extern "C" fn fmi3SetFMUState(c: Inst, state: *mut c_void) -> Fmi3Sta
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi3FreeFMUState(c: Inst, state: *mut *mut c_void) -> Fmi3Status {
     with(c, Call::FmuState, "fmi3FreeFMUState", |_| {
-        // SAFETY: one writable handle by the contract.
-        let Some(handle) = (unsafe { slice_mut(state, 1) }) else {
-            return Ok(Status::Ok);
-        };
-        if !handle[0].is_null() {
-            // SAFETY: a live state, not used after this call.
-            unsafe { FmuStateBox::free(handle[0]) }?;
-            handle[0] = std::ptr::null_mut();
-        }
-        Ok(Status::Ok)
+        // SAFETY: a handle that is null or a live state, by the contract.
+        unsafe { fmu_state::free(state) }
     })
 }
 
@@ -452,12 +428,8 @@ pub unsafe extern "C" fn fmi3SerializedFMUStateSize(
     size: *mut usize,
 ) -> Fmi3Status {
     with(c, Call::FmuState, "fmi3SerializedFMUStateSize", |_| {
-        // SAFETY: a live state by the contract.
-        let s = unsafe { FmuStateBox::get(state) }?;
-        // SAFETY: one writable element.
-        let out = unsafe { slice_mut(size, 1) }.ok_or(null_argument("size"))?;
-        out[0] = s.state.to_bytes().len();
-        Ok(Status::Ok)
+        // SAFETY: a live state and a writable size, by the contract.
+        unsafe { fmu_state::size(state, size) }
     })
 }
 
@@ -473,18 +445,8 @@ pub unsafe extern "C" fn fmi3SerializeFMUState(
     size: usize,
 ) -> Fmi3Status {
     with(c, Call::FmuState, "fmi3SerializeFMUState", |_| {
-        // SAFETY: a live state by the contract.
-        let bytes = unsafe { FmuStateBox::get(state) }?.state.to_bytes();
-        if bytes.len() != size {
-            return Err(SlaveError::BadArgument(format!(
-                "size = {size}, the serialized state has {} bytes",
-                bytes.len()
-            )));
-        }
-        // SAFETY: `size` writable bytes by the contract.
-        let out = unsafe { slice_mut(buffer, size) }.ok_or(null_argument("serializedState"))?;
-        out.copy_from_slice(&bytes);
-        Ok(Status::Ok)
+        // SAFETY: a live state and `size` writable bytes, by the contract.
+        unsafe { fmu_state::serialize(state, buffer, size) }
     })
 }
 
@@ -500,18 +462,8 @@ pub unsafe extern "C" fn fmi3DeserializeFMUState(
     state: *mut *mut c_void,
 ) -> Fmi3Status {
     with(c, Call::FmuState, "fmi3DeserializeFMUState", |_| {
-        // SAFETY: `size` bytes by the contract.
-        let bytes = unsafe { slice(buffer, size) }.ok_or(null_argument("serializedState"))?;
-        // SAFETY: one writable handle.
-        let handle = unsafe { slice_mut(state, 1) }.ok_or(null_argument("FMUState"))?;
-        let s = SlaveState::from_bytes(bytes)?;
-        if handle[0].is_null() {
-            handle[0] = FmuStateBox::into_raw(s);
-        } else {
-            // SAFETY: a state of this FMU by the contract (magic-checked).
-            unsafe { FmuStateBox::get(handle[0]) }?.state = s;
-        }
-        Ok(Status::Ok)
+        // SAFETY: `size` readable bytes and one writable handle, by the contract.
+        unsafe { fmu_state::deserialize(buffer, size, state, "FMUState") }
     })
 }
 

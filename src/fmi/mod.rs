@@ -399,6 +399,126 @@ impl FmuStateBox {
     }
 }
 
+/// The FMU-state functions of both standards (get, set, free, serialized size, serialize,
+/// deserialize), on raw arguments; the fmi2 and fmi3 layers only name them. `handle_name` is
+/// the standard's spelling of the handle argument for messages (`FMUstate`, `FMUState`).
+pub(crate) mod fmu_state {
+    use super::{FmuStateBox, Instance, null_argument, phase, slave, slice, slice_mut};
+    use slave::{SlaveError, Status};
+    use std::ffi::c_void;
+
+    /// Stores a snapshot in `*handle`: a new state when it is null, else overwrites it.
+    ///
+    /// # Safety
+    /// `handle` is null or one writable handle that is null or a live state of this FMU.
+    pub(crate) unsafe fn get(
+        i: &mut Instance,
+        handle: *mut *mut c_void,
+        handle_name: &'static str,
+    ) -> Result<Status, SlaveError> {
+        // SAFETY: a single writable handle by the contract.
+        let handle = unsafe { slice_mut(handle, 1) }.ok_or(null_argument(handle_name))?;
+        store(handle, i.slave.snapshot())
+    }
+
+    /// Restores a state and the phase that goes with it.
+    ///
+    /// # Safety
+    /// `state` is null or a live state of this FMU.
+    pub(crate) unsafe fn set(i: &mut Instance, state: *mut c_void) -> Result<Status, SlaveError> {
+        // SAFETY: a live state by the contract (magic-checked).
+        let s = unsafe { FmuStateBox::get(state) }?;
+        i.slave.restore(&s.state)?;
+        i.phase = if i.slave.is_initialized() {
+            phase::STEP_COMPLETE
+        } else {
+            phase::INSTANTIATED
+        };
+        i.last_successful_time = i.slave.time();
+        Ok(Status::Ok)
+    }
+
+    /// Frees `*handle` (nothing for a null handle or state) and nulls it.
+    ///
+    /// # Safety
+    /// `handle` is null or one writable handle that is null or a live state of this FMU.
+    pub(crate) unsafe fn free(handle: *mut *mut c_void) -> Result<Status, SlaveError> {
+        // SAFETY: a single writable handle by the contract.
+        let Some(handle) = (unsafe { slice_mut(handle, 1) }) else {
+            return Ok(Status::Ok);
+        };
+        if !handle[0].is_null() {
+            // SAFETY: a live state, not used after this call.
+            unsafe { FmuStateBox::free(handle[0]) }?;
+            handle[0] = std::ptr::null_mut();
+        }
+        Ok(Status::Ok)
+    }
+
+    /// Writes the serialized size of a state to `*size`.
+    ///
+    /// # Safety
+    /// `state` is null or a live state of this FMU; `size` is null or writable.
+    pub(crate) unsafe fn size(state: *mut c_void, size: *mut usize) -> Result<Status, SlaveError> {
+        // SAFETY: a live state by the contract.
+        let s = unsafe { FmuStateBox::get(state) }?;
+        // SAFETY: one writable element.
+        let out = unsafe { slice_mut(size, 1) }.ok_or(null_argument("size"))?;
+        out[0] = s.state.to_bytes().len();
+        Ok(Status::Ok)
+    }
+
+    /// Writes the bytes of a state into `buffer`, which must have exactly their length.
+    ///
+    /// # Safety
+    /// `state` is null or a live state of this FMU; `buffer` is null or `size` writable bytes.
+    pub(crate) unsafe fn serialize(
+        state: *mut c_void,
+        buffer: *mut u8,
+        size: usize,
+    ) -> Result<Status, SlaveError> {
+        // SAFETY: a live state by the contract.
+        let bytes = unsafe { FmuStateBox::get(state) }?.state.to_bytes();
+        if bytes.len() != size {
+            return Err(SlaveError::BadArgument(format!(
+                "size = {size}, the serialized state has {} bytes",
+                bytes.len()
+            )));
+        }
+        // SAFETY: `size` writable bytes by the contract.
+        let out = unsafe { slice_mut(buffer, size) }.ok_or(null_argument("serializedState"))?;
+        out.copy_from_slice(&bytes);
+        Ok(Status::Ok)
+    }
+
+    /// Reads a state from `size` bytes (version and checksum checked) into `*handle`.
+    ///
+    /// # Safety
+    /// `buffer` is null or `size` readable bytes; `handle` as for [`get`].
+    pub(crate) unsafe fn deserialize(
+        buffer: *const u8,
+        size: usize,
+        handle: *mut *mut c_void,
+        handle_name: &'static str,
+    ) -> Result<Status, SlaveError> {
+        // SAFETY: `size` bytes by the contract.
+        let bytes = unsafe { slice(buffer, size) }.ok_or(null_argument("serializedState"))?;
+        // SAFETY: one writable handle.
+        let handle = unsafe { slice_mut(handle, 1) }.ok_or(null_argument(handle_name))?;
+        store(handle, slave::SlaveState::from_bytes(bytes)?)
+    }
+
+    fn store(handle: &mut [*mut c_void], state: slave::SlaveState) -> Result<Status, SlaveError> {
+        if handle[0].is_null() {
+            handle[0] = FmuStateBox::into_raw(state);
+        } else {
+            // SAFETY: a non-null handle is a state of this FMU by the contract (magic-checked).
+            unsafe { FmuStateBox::get(handle[0]) }?.state = state;
+        }
+        Ok(Status::Ok)
+    }
+}
+
 /// Converts a C string, `None` for null or non-UTF-8.
 ///
 /// # Safety
