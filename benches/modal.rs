@@ -1,9 +1,10 @@
-//! Modal analysis: all modes of a 200-DOF chain, the lowest 20 of a 2000-DOF chain, and the
-//! paper's test rig. Run with `cargo bench --bench modal`.
+//! Modal analysis: all modes of a 200-DOF chain (tridiagonal solver, and the dense one for
+//! comparison), the lowest 20 of a 2000-DOF chain, and the paper's test rig. Run with
+//! `cargo bench --bench modal`.
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use driveline::assembly::Assembly;
-use driveline::laws::Configuration;
+use driveline::laws::{Configuration, LinearSystem};
 use driveline::modal;
 use driveline::model::Model;
 use std::hint::black_box;
@@ -33,6 +34,14 @@ fn bench(c: &mut Criterion) {
             b.iter(|| modal::solve(black_box(&asm), &cfg, count).expect("modes"))
         });
     }
+    let asm = Assembly::new(&chain(200)).expect("assembles");
+    let cfg = Configuration::default_for(&asm);
+    c.bench_function("modal: chain 200 DOFs, all modes, dense solver", |b| {
+        b.iter(|| {
+            let system = LinearSystem::new(black_box(&asm), &cfg);
+            modal::solve_system_with(&asm, &system, None, modal::Method::Dense).expect("modes")
+        })
+    });
 }
 
 criterion_group!(benches, bench);

@@ -191,7 +191,11 @@ fn free_free_fe_chain_matches_the_discrete_dispersion_relation() {
             Box::new(|t: f64| 2.0 * k_e / i_e * (1.0 - t.cos())),
         ),
     ] {
-        let f = frequencies(&model(&chain(big_n, mass)));
+        let m = model(&chain(big_n, mass));
+        let asm = Assembly::new(&m).unwrap();
+        let sys = LinearSystem::new(&asm, &Configuration::default_for(&asm));
+        assert_eq!(modal::method(&asm, &sys, None), modal::Method::Tridiagonal);
+        let f = frequencies(&m);
         let exact: Vec<f64> = (0..=big_n)
             .map(|n| hz(law(n as f64 * PI / big_n as f64)))
             .collect();
@@ -207,6 +211,8 @@ fn lowest_modes_of_a_large_chain_by_subspace_iteration_match_the_closed_form() {
     let asm = Assembly::new(&m).unwrap();
     assert!(asm.reduced_dim > modal::DENSE_LIMIT);
     let cfg = Configuration::default_for(&asm);
+    let sys = LinearSystem::new(&asm, &cfg);
+    assert_eq!(modal::method(&asm, &sys, Some(20)), modal::Method::Krylov);
     let modes = modal::solve(&asm, &cfg, Some(20)).unwrap();
     let exact: Vec<f64> = (0..20)
         .map(|n| {
@@ -586,5 +592,196 @@ stiffness = 100.0"#
     assert_eq!(
         modal::solve(&asm, &cfg, None).unwrap().rigid_body_count(),
         0
+    );
+}
+
+/// Accuracy of the tridiagonal solver against the dense one on the same linearized system.
+#[derive(Debug)]
+struct Accuracy {
+    /// Worst relative eigenvalue difference above the rigid-body floor.
+    eigenvalue: f64,
+    /// Worst `||K phi - l M phi|| / (||K||_F ||phi||)` of the tridiagonal modes.
+    residual: f64,
+    /// Worst entry of `Phi^T M Phi - I` of the tridiagonal modes.
+    orthonormality: f64,
+    /// Largest over smallest non-zero eigenvalue.
+    spread: f64,
+}
+
+fn compare_solvers(text: &str) -> Accuracy {
+    let m = model(text);
+    let asm = Assembly::new(&m).unwrap();
+    let cfg = Configuration::default_for(&asm);
+    let sys = LinearSystem::new(&asm, &cfg);
+    assert_eq!(
+        modal::method(&asm, &sys, None),
+        modal::Method::Tridiagonal,
+        "a chain goes through the tridiagonal solver"
+    );
+    let fast = modal::solve_system_with(&asm, &sys, None, modal::Method::Tridiagonal).unwrap();
+    let slow = modal::solve_system_with(&asm, &sys, None, modal::Method::Dense).unwrap();
+    let n = asm.reduced_dim;
+    assert_eq!(fast.len(), n);
+    let (kk, mm) = (dense(n, &sys.stiffness), dense(n, &asm.mass_reduced));
+    let residual = |modes: &modal::Modes| {
+        let (kp, mp) = (&kk * &modes.shapes, &mm * &modes.shapes);
+        (0..n)
+            .map(|k| {
+                let r = (kp.col(k) - modes.eigenvalues[k] * mp.col(k)).norm_l2();
+                r / (kk.norm_l2() * modes.shapes.col(k).norm_l2())
+            })
+            .fold(0.0, f64::max)
+    };
+    let top = slow.eigenvalues[n - 1];
+    let mut eigenvalue = 0.0f64;
+    for (a, b) in fast.eigenvalues.iter().zip(&slow.eigenvalues) {
+        if *b > 1e-12 * top {
+            eigenvalue = eigenvalue.max((a - b).abs() / b);
+        } else {
+            assert!(*a <= 1e-12 * top, "rigid-body mode {a} vs {b}");
+        }
+    }
+    let gram = fast.shapes.transpose() * &mm * &fast.shapes;
+    let mut orthonormality = 0.0f64;
+    for i in 0..n {
+        for j in 0..n {
+            let id = if i == j { 1.0 } else { 0.0 };
+            orthonormality = orthonormality.max((gram[(i, j)] - id).abs());
+        }
+    }
+    let low = slow
+        .eigenvalues
+        .iter()
+        .copied()
+        .find(|&l| l > 0.0)
+        .unwrap_or(top);
+    let accuracy = Accuracy {
+        eigenvalue,
+        residual: residual(&fast),
+        orthonormality,
+        spread: top / low,
+    };
+    eprintln!("{accuracy:?}, dense solver residual {:e}", residual(&slow));
+    accuracy
+}
+
+/// The chain of benches/modal.rs: 0.1 and 1 kg·m² ends, 200 DOFs.
+fn bench_chain(mass_model: &str) -> String {
+    format!(
+        r#"format = "driveline-model/1"
+name = "chain"
+[[node]]
+name = "left"
+inertia = 0.1
+[[node]]
+name = "right"
+inertia = 1.0
+[[element]]
+type = "shaft"
+name = "rod"
+nodes = ["left", "right"]
+stiffness = 1.0e4
+inertia = 0.5
+segments = 199
+mass_model = "{mass_model}"
+"#
+    )
+}
+
+/// A chain of 41 inertias from 1e-4 to 1 kg·m² and springs from 1e2 to 1e6 N·m/rad in a
+/// scrambled order, with a 30-segment shaft in the middle: eigenvalues spread over ten decades.
+fn stiff_and_soft_chain() -> String {
+    let mut text = String::from("format = \"driveline-model/1\"\nname = \"mixed\"\n");
+    for i in 0..41 {
+        let j = 10f64.powf(-4.0 + 0.4 * ((i * 7) % 11) as f64);
+        text += &format!("[[node]]\nname = \"n{i}\"\ninertia = {j:e}\n");
+    }
+    for i in 0..40 {
+        if i == 20 {
+            text += "[[element]]\ntype = \"shaft\"\nname = \"rod\"\nnodes = [\"n20\", \"n21\"]\nstiffness = 3.0e3\ninertia = 0.2\nsegments = 30\n";
+        } else {
+            let k = 10f64.powf(2.0 + 0.5 * ((i * 5) % 9) as f64);
+            text += &format!(
+                "[[element]]\ntype = \"spring\"\nname = \"k{i}\"\nnodes = [\"n{i}\", \"n{}\"]\nstiffness = {k:e}\n",
+                i + 1
+            );
+        }
+    }
+    text
+}
+
+/// Two identical shaft halves joined at an inertia a million times heavier than either: modes
+/// in pairs split by about 1e-6, relative. With `twin`, a second identical free driveline in
+/// the same model: every eigenvalue repeated exactly, in two blocks.
+fn nearly_symmetric_halves(twin: bool) -> String {
+    let mut text = String::from("format = \"driveline-model/1\"\nname = \"halves\"\n");
+    for copy in if twin { &["a", "b"][..] } else { &["a"][..] } {
+        text += &format!(
+            r#"[[node]]
+name = "left_{copy}"
+inertia = 1.0
+[[node]]
+name = "middle_{copy}"
+inertia = 1.0e6
+[[node]]
+name = "right_{copy}"
+inertia = 1.0
+[[element]]
+type = "shaft"
+name = "rod_left_{copy}"
+nodes = ["left_{copy}", "middle_{copy}"]
+stiffness = 1.0e4
+inertia = 0.5
+segments = 25
+[[element]]
+type = "shaft"
+name = "rod_right_{copy}"
+nodes = ["right_{copy}", "middle_{copy}"]
+stiffness = 1.0e4
+inertia = 0.5
+segments = 25
+"#
+        );
+    }
+    text
+}
+
+#[test]
+fn tridiagonal_solver_matches_the_dense_one_on_chains() {
+    // Both solvers are backward stable; their eigenvalues differ by the conditioning of the
+    // modes, eps times the stiffness ratio at most (1e4 here): 1e-10 holds with margin.
+    for text in [
+        bench_chain("consistent"),
+        bench_chain("lumped"),
+        stiff_and_soft_chain(),
+        geared("stiffness = 1.0e11"),
+    ] {
+        let a = compare_solvers(&text);
+        assert!(a.eigenvalue < 1e-10, "{a:?}");
+        assert!(a.residual < 1e-13, "{a:?}");
+        assert!(a.orthonormality < 1e-10, "{a:?}");
+    }
+    assert!(compare_solvers(&stiff_and_soft_chain()).spread > 1e8);
+}
+
+#[test]
+fn tridiagonal_solver_keeps_close_pairs_orthonormal() {
+    for twin in [false, true] {
+        let a = compare_solvers(&nearly_symmetric_halves(twin));
+        assert!(a.eigenvalue < 1e-10, "{a:?}");
+        assert!(a.residual < 1e-13, "{a:?}");
+        assert!(a.orthonormality < 1e-10, "{a:?}");
+    }
+}
+
+#[test]
+fn branched_systems_go_through_the_dense_solver() {
+    // The differential couples the crown to both sides and the line: no path order.
+    let asm = Assembly::new(&model(&branched(true))).unwrap();
+    let sys = LinearSystem::new(&asm, &Configuration::default_for(&asm));
+    assert_eq!(modal::method(&asm, &sys, None), modal::Method::Dense);
+    assert_eq!(
+        modal::solve_system_with(&asm, &sys, None, modal::Method::Tridiagonal).unwrap_err(),
+        modal::ModalError::NotTridiagonal
     );
 }

@@ -10,6 +10,7 @@
 mod dense;
 mod energy;
 mod krylov;
+mod tridiagonal;
 
 pub use energy::{ModeEnergy, mode_energy};
 
@@ -38,6 +39,9 @@ pub enum ModalError {
         /// Which solver.
         method: &'static str,
     },
+    /// The tridiagonal solver was asked for a pencil that is not tridiagonal in any order.
+    #[error("the reduced pencil is not tridiagonal in any coordinate order")]
+    NotTridiagonal,
     /// `K + s M` could not be factorized.
     #[error("the shifted stiffness matrix could not be factorized (shift {shift})")]
     ShiftFactorization {
@@ -102,20 +106,99 @@ pub fn solve(
     solve_system(assembly, &system, count)
 }
 
-/// Solves the eigenproblem of an already linearized system.
+/// The eigensolvers of [`solve_system_with`].
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Method {
+    /// Dense shift-invert solution, all modes.
+    Dense,
+    /// Sturm counts, Newton steps and twisted factorizations on a pencil that is tridiagonal
+    /// in the order of a path through the coupling graph (shaft chains).
+    Tridiagonal,
+    /// Block shift-invert Krylov iteration on a sparse factorization, lowest modes.
+    Krylov,
+}
+
+/// The method [`solve_system`] uses: the tridiagonal solver when the coupling graph is a set
+/// of paths, else the dense one; the Krylov solver for a few modes of a system above
+/// [`DENSE_LIMIT`].
+pub fn method(assembly: &Assembly, system: &LinearSystem, count: Option<usize>) -> Method {
+    plan(assembly, system, count).0
+}
+
+fn plan(
+    assembly: &Assembly,
+    system: &LinearSystem,
+    count: Option<usize>,
+) -> (Method, Option<tridiagonal::Pencil>) {
+    let n = assembly.reduced_dim;
+    let wanted = count.unwrap_or(n).min(n);
+    if n > DENSE_LIMIT && 3 * wanted <= n {
+        return (Method::Krylov, None);
+    }
+    match tridiagonal::Pencil::new(n, &system.stiffness, &assembly.mass_reduced) {
+        Some(p) => (Method::Tridiagonal, Some(p)),
+        None => (Method::Dense, None),
+    }
+}
+
+/// Solves the eigenproblem of an already linearized system with the method of [`method`];
+/// should the tridiagonal solver meet an eigenvalue repeated within one chain, the dense one.
 pub fn solve_system(
     assembly: &Assembly,
     system: &LinearSystem,
     count: Option<usize>,
 ) -> Result<Modes, ModalError> {
+    match plan(assembly, system, count) {
+        (Method::Tridiagonal, Some(pencil)) => match solve_tridiagonal(assembly, &pencil, count) {
+            Err(ModalError::NoConvergence { .. }) => {
+                solve_system_with(assembly, system, count, Method::Dense)
+            }
+            result => result,
+        },
+        (method, _) => solve_system_with(assembly, system, count, method),
+    }
+}
+
+/// Solves the eigenproblem with a given method (to compare the solvers); the tridiagonal one
+/// fails with [`ModalError::NotTridiagonal`] when the pencil is not tridiagonal in any order.
+pub fn solve_system_with(
+    assembly: &Assembly,
+    system: &LinearSystem,
+    count: Option<usize>,
+    method: Method,
+) -> Result<Modes, ModalError> {
     let n = assembly.reduced_dim;
     let wanted = count.unwrap_or(n).min(n);
-    let mut modes = if n <= DENSE_LIMIT || 3 * wanted > n {
-        dense::solve(assembly, system)?
-    } else {
-        krylov::solve(assembly, system, wanted)?
+    let mut modes = match method {
+        Method::Dense => dense::solve(assembly, system)?,
+        Method::Krylov => krylov::solve(assembly, system, wanted)?,
+        Method::Tridiagonal => {
+            let pencil = tridiagonal::Pencil::new(n, &system.stiffness, &assembly.mass_reduced)
+                .ok_or(ModalError::NotTridiagonal)?;
+            return solve_tridiagonal(assembly, &pencil, count);
+        }
     };
-    truncate(&mut modes, wanted);
+    finish(&mut modes, wanted);
+    Ok(modes)
+}
+
+fn solve_tridiagonal(
+    assembly: &Assembly,
+    pencil: &tridiagonal::Pencil,
+    count: Option<usize>,
+) -> Result<Modes, ModalError> {
+    let n = assembly.reduced_dim;
+    let wanted = count.unwrap_or(n).min(n);
+    let mut modes = tridiagonal::solve(pencil, wanted, |r| {
+        assembly.dofs[assembly.reduced_owner[r]].name.clone()
+    })?;
+    finish(&mut modes, wanted);
+    Ok(modes)
+}
+
+/// Truncates to the wanted modes and clamps rigid-body eigenvalues to zero.
+fn finish(modes: &mut Modes, wanted: usize) {
+    truncate(modes, wanted);
     // Round-off makes rigid-body eigenvalues slightly negative or positive: clamp them.
     let scale = modes
         .eigenvalues
@@ -126,7 +209,6 @@ pub fn solve_system(
             *l = 0.0;
         }
     }
-    Ok(modes)
 }
 
 fn truncate(modes: &mut Modes, count: usize) {
