@@ -42,6 +42,9 @@ const FLOOR: f64 = 1e-13;
 /// the cube of the step over the square of the gap to the neighbours).
 const LAGUERRE_TOLERANCE: f64 = 1e-12;
 
+/// Eigenvectors computed together in one pass of the twisted factorization.
+const LANES: usize = 32;
+
 /// A reversal of the direction after a step below this, relative, ends the iteration.
 const STALL: f64 = 1e-8;
 
@@ -495,48 +498,9 @@ impl Block<'_> {
 
     /// M-orthonormal eigenvectors at the (ascending) eigenvalues, all below `largest`.
     fn vectors(&self, values: &[f64], largest: f64) -> Result<Vec<Vec<f64>>, ModalError> {
-        let n = self.len();
-        let smax = values.iter().fold(0.0f64, |a, s| a.max(s.abs()));
-        let pivmin = self.pivmin(smax);
-        let guard = |d: f64| if d.abs() < pivmin { -pivmin } else { d };
-        let mut top = vec![0.0; n];
-        let mut bottom = vec![0.0; n];
         let mut vectors: Vec<Vec<f64>> = Vec::with_capacity(values.len());
-        for &l in values {
-            let diag = |i: usize| self.ka[i] - l * self.ma[i];
-            let off = |i: usize| self.kb[i] - l * self.mb[i];
-            top[0] = guard(diag(0));
-            for i in 1..n {
-                let e = off(i - 1);
-                top[i] = guard(diag(i) - e * e / top[i - 1]);
-            }
-            bottom[n - 1] = guard(diag(n - 1));
-            for i in (0..n - 1).rev() {
-                let e = off(i);
-                bottom[i] = guard(diag(i) - e * e / bottom[i + 1]);
-            }
-            let twist = (0..n)
-                .map(|r| (top[r] + bottom[r] - diag(r)).abs())
-                .enumerate()
-                .fold(
-                    (0, f64::INFINITY),
-                    |a, (r, g)| if g < a.1 { (r, g) } else { a },
-                )
-                .0;
-            let mut z = vec![0.0; n];
-            z[twist] = 1.0;
-            for i in (0..twist).rev() {
-                z[i] = -off(i) / top[i] * z[i + 1];
-            }
-            for i in twist..n - 1 {
-                z[i + 1] = -off(i) / bottom[i + 1] * z[i];
-            }
-            let norm = self.m_dot(&z, &z).sqrt();
-            if !(norm.is_finite() && norm > 0.0) {
-                return Err(no_convergence());
-            }
-            z.iter_mut().for_each(|x| *x /= norm);
-            vectors.push(z);
+        for chunk in values.chunks(LANES) {
+            self.twisted(chunk, &mut vectors)?;
         }
         // Clusters: runs of close neighbours.
         let mut start = 0;
@@ -553,6 +517,110 @@ impl Block<'_> {
             }
         }
         Ok(vectors)
+    }
+
+    /// M-normalized vectors from the twisted factorizations of `T(l)` at each of `values`,
+    /// appended to `out`. The recurrences run over all values together, as in `counts`.
+    fn twisted(&self, values: &[f64], out: &mut Vec<Vec<f64>>) -> Result<(), ModalError> {
+        let (n, w) = (self.len(), values.len());
+        let smax = values.iter().fold(0.0f64, |a, s| a.max(s.abs()));
+        let pivmin = self.pivmin(smax);
+        let guard = |d: f64| if d.abs() < pivmin { -pivmin } else { d };
+        // Top-down LDLᵀ: lower[i w + l] = t_i,i+1 / d+_i; bottom-up UDUᵀ:
+        // upper[i w + l] = t_i,i+1 / d-_i+1. Row i of each holds all values.
+        let mut lower = vec![0.0; n.saturating_sub(1) * w];
+        let mut upper = vec![0.0; n.saturating_sub(1) * w];
+        let mut d: Vec<f64> = values
+            .iter()
+            .map(|&l| guard(self.ka[0] - l * self.ma[0]))
+            .collect();
+        for i in 1..n {
+            let (ka, ma, kb, mb) = (self.ka[i], self.ma[i], self.kb[i - 1], self.mb[i - 1]);
+            let row = &mut lower[(i - 1) * w..i * w];
+            for ((d, x), &l) in d.iter_mut().zip(row).zip(values) {
+                let e = kb - l * mb;
+                let ratio = e / *d;
+                *x = ratio;
+                *d = guard(ka - l * ma - e * ratio);
+            }
+        }
+        // gamma_r = d-_r - t_r-1,r² / d+_r-1: the twist index minimizes |gamma_r|.
+        let (ka, ma) = (self.ka[n - 1], self.ma[n - 1]);
+        let mut d: Vec<f64> = values.iter().map(|&l| guard(ka - l * ma)).collect();
+        let mut best = vec![f64::INFINITY; w];
+        let mut twist = vec![0.0; w];
+        let gamma = |i: usize, d: &[f64], best: &mut [f64], twist: &mut [f64]| {
+            for l in 0..w {
+                let g = if i > 0 {
+                    d[l] - (self.kb[i - 1] - values[l] * self.mb[i - 1]) * lower[(i - 1) * w + l]
+                } else {
+                    d[l]
+                };
+                if g.abs() < best[l] {
+                    best[l] = g.abs();
+                    twist[l] = i as f64;
+                }
+            }
+        };
+        gamma(n - 1, &d, &mut best, &mut twist);
+        for i in (0..n - 1).rev() {
+            let (ka, ma, kb, mb) = (self.ka[i], self.ma[i], self.kb[i], self.mb[i]);
+            let row = &mut upper[i * w..(i + 1) * w];
+            for ((d, x), &l) in d.iter_mut().zip(row.iter_mut()).zip(values) {
+                let e = kb - l * mb;
+                let ratio = e / *d;
+                *x = ratio;
+                *d = guard(ka - l * ma - e * ratio);
+            }
+            gamma(i, &d, &mut best, &mut twist);
+        }
+        // T z = gamma_r e_r: z_r = 1, z_i = -lower_i z_i+1 above r, z_i+1 = -upper_i z_i below.
+        let mut z = vec![0.0; n * w];
+        for l in 0..w {
+            z[twist[l] as usize * w + l] = 1.0;
+        }
+        for i in (0..n - 1).rev() {
+            let (head, tail) = z.split_at_mut((i + 1) * w);
+            let (row, next) = (&mut head[i * w..], &tail[..w]);
+            let ratios = &lower[i * w..(i + 1) * w];
+            for l in 0..w {
+                if (i as f64) < twist[l] {
+                    row[l] = -ratios[l] * next[l];
+                }
+            }
+        }
+        for i in 0..n - 1 {
+            let (head, tail) = z.split_at_mut((i + 1) * w);
+            let (row, next) = (&head[i * w..], &mut tail[..w]);
+            let ratios = &upper[i * w..(i + 1) * w];
+            for l in 0..w {
+                if (i as f64) >= twist[l] {
+                    next[l] = -ratios[l] * row[l];
+                }
+            }
+        }
+        // M-norms, all values together.
+        let mut norm = vec![0.0; w];
+        for i in 0..n {
+            let row = &z[i * w..(i + 1) * w];
+            for (s, &x) in norm.iter_mut().zip(row) {
+                *s += self.ma[i] * x * x;
+            }
+            if i + 1 < n {
+                let next = &z[(i + 1) * w..(i + 2) * w];
+                for ((s, &x), &y) in norm.iter_mut().zip(row).zip(next) {
+                    *s += 2.0 * self.mb[i] * x * y;
+                }
+            }
+        }
+        for l in 0..w {
+            let scale = 1.0 / norm[l].sqrt();
+            if !(scale.is_finite() && scale > 0.0) {
+                return Err(no_convergence());
+            }
+            out.push((0..n).map(|i| z[i * w + l] * scale).collect());
+        }
+        Ok(())
     }
 
     /// Modified Gram-Schmidt in the M inner product, twice.
