@@ -785,3 +785,55 @@ fn branched_systems_go_through_the_dense_solver() {
         modal::ModalError::NotTridiagonal
     );
 }
+
+#[test]
+fn tridiagonal_solver_gives_the_lowest_modes_on_request() {
+    let m = model(&bench_chain("consistent"));
+    let asm = Assembly::new(&m).unwrap();
+    let sys = LinearSystem::new(&asm, &Configuration::default_for(&asm));
+    assert_eq!(
+        modal::method(&asm, &sys, Some(7)),
+        modal::Method::Tridiagonal
+    );
+    let all = modal::solve_system(&asm, &sys, None).unwrap();
+    let few = modal::solve_system(&asm, &sys, Some(7)).unwrap();
+    assert_eq!(few.len(), 7);
+    assert_eq!(few.shapes.ncols(), 7);
+    // The same isolating intervals and iterations: equal to round-off.
+    assert_close(&few.eigenvalues, &all.eigenvalues[..7], 1e-14, 1e-9);
+    for k in 0..7 {
+        let dot: f64 = (0..asm.reduced_dim)
+            .map(|i| few.shapes[(i, k)] * all.shapes[(i, k)])
+            .sum();
+        let norm = few.shapes.col(k).norm_l2() * all.shapes.col(k).norm_l2();
+        assert!((dot.abs() / norm - 1.0).abs() < 1e-12, "mode {k}");
+    }
+}
+
+#[test]
+fn all_modes_of_a_long_chain_match_the_discrete_dispersion_relation() {
+    // Above the dense limit, all modes: O(n²) by the tridiagonal solver instead of O(n³).
+    let big_n = 1500;
+    let (k_e, i_e) = (1.0e4 * big_n as f64, 0.5 / big_n as f64);
+    let m = model(&chain(big_n, "consistent"));
+    let asm = Assembly::new(&m).unwrap();
+    let cfg = Configuration::default_for(&asm);
+    let sys = LinearSystem::new(&asm, &cfg);
+    assert_eq!(modal::method(&asm, &sys, None), modal::Method::Tridiagonal);
+    let modes = modal::solve_system(&asm, &sys, None).unwrap();
+    let exact: Vec<f64> = (0..=big_n)
+        .map(|n| {
+            let t = n as f64 * PI / big_n as f64;
+            hz(6.0 * k_e / i_e * (1.0 - t.cos()) / (2.0 + t.cos()))
+        })
+        .collect();
+    // The relative error of a low eigenvalue is about eps w²_max / w² (6e-10 at the first
+    // elastic mode, w²_max / w²_1 = 12 (1500 / pi)²), half of that in frequency.
+    let f = modes.frequencies_hz();
+    let worst = (1..=big_n)
+        .map(|n| ((f[n] - exact[n]) / exact[n]).abs())
+        .fold(0.0, f64::max);
+    eprintln!("worst relative frequency error {worst:e}");
+    assert_close(&f, &exact, 1e-9, 1e-6);
+    assert_m_orthonormal(&asm, &cfg, &modes, 1e-10);
+}

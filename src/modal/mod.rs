@@ -1,10 +1,18 @@
 //! Modal analysis: the generalized symmetric eigenproblem `K phi = omega^2 M phi` (eq. 12) of a
 //! configuration, mode shapes at every node, and each mode's energy distribution.
 //!
-//! Small problems are solved densely (Cholesky of `K + s M`, self-adjoint eigensolver of the
-//! shift-invert form, see `dense`); the lowest modes of large ones by block shift-invert Krylov
-//! iteration on a sparse Cholesky factorization (see `krylov`). Shapes are M-orthonormal in
-//! reduced coordinates.
+//! [`solve_system`] picks the solver ([`method`] tells which):
+//! - a few modes (at most a third) of a system above [`DENSE_LIMIT`] coordinates: block
+//!   shift-invert Krylov iteration on a sparse Cholesky factorization (see `krylov`);
+//! - otherwise, when every coordinate couples (in `K` or `M`) to at most two others without
+//!   closing a loop, as along shaft chains: the pencil is tridiagonal in path order, and Sturm
+//!   counts, Laguerre steps and twisted factorizations give all modes in O(n²) (see
+//!   `tridiagonal`; it hands over to the dense solver should an eigenvalue repeat within one
+//!   chain);
+//! - else densely: Cholesky of `K + s M`, self-adjoint eigensolver of the shift-invert form
+//!   (see `dense`), O(n³).
+//!
+//! Shapes are M-orthonormal in reduced coordinates.
 #![forbid(unsafe_code)]
 
 mod dense;

@@ -8,11 +8,13 @@
 //! its LDLᵀ recurrence `d_i = t_ii - t_i,i-1² / d_i-1` is the number of eigenvalues below
 //! `s`, and the recurrence is backward stable entry by entry (a tiny pivot is replaced by
 //! `-pivmin`, as in LAPACK's `dstebz`). Counts isolate every wanted eigenvalue (geometric
-//! splitting above a floor, so a spread of ten decades costs a few counts); Newton steps on
-//! `log det T(s)`, whose derivative is the sum of `d_i' / d_i` carried along the same
-//! recurrence, then converge quadratically, safeguarded by the isolating interval (a step
-//! leaving it, or not halving, is replaced by a split). All shifts of one round run through
-//! the recurrence together, the inner loop over shifts, so that it vectorizes.
+//! splitting above a floor, so a spread of ten decades costs a few counts). Laguerre steps on
+//! the characteristic polynomial then converge cubically: `G = (log det T)'` and
+//! `H = -(log det T)''` are sums of `d_i' / d_i` and `(d_i' / d_i)² - d_i'' / d_i`, carried
+//! along the same recurrence. For a polynomial with real roots the Laguerre step towards the
+//! side the count points to never passes the next root, so it stays in the isolating interval
+//! but for round-off (then the interval is split instead). All shifts of one round run
+//! through the recurrence together, the inner loop over shifts, so that it vectorizes.
 //!
 //! Each eigenvector comes from the twisted factorization of `T(lambda)` (top-down LDLᵀ and
 //! bottom-up UDUᵀ, twist index `r` minimizing `|gamma_r|`, then `T z = gamma_r e_r` by two
@@ -22,6 +24,7 @@
 //! A cluster the counts cannot split (an eigenvalue repeated within one block, possible only
 //! where an off-diagonal of `T(s)` vanishes) is reported as no convergence; `solve_system`
 //! then uses the dense solver.
+#![forbid(unsafe_code)]
 
 use super::{ModalError, Modes};
 use faer::Mat;
@@ -32,6 +35,7 @@ use faer::Mat;
 /// coupling, which tilts each independently computed vector towards its neighbours by about
 /// `eps w²_max / gap`.
 const CLUSTER: f64 = 1e-3;
+/// See [`CLUSTER`].
 const CLUSTER_ABSOLUTE: f64 = 1e-5;
 
 /// Eigenvalues below `FLOOR` times the upper bound are isolated by arithmetic bisection, those
