@@ -273,7 +273,6 @@ impl Block<'_> {
 
     /// Numbers of eigenvalues below each shift.
     fn counts(&self, shifts: &[f64]) -> Vec<usize> {
-        let w = shifts.len();
         let smax = shifts.iter().fold(0.0f64, |a, s| a.max(s.abs()));
         let pivmin = self.pivmin(smax);
         let guard = |d: f64| if d.abs() < pivmin { -pivmin } else { d };
@@ -291,7 +290,6 @@ impl Block<'_> {
                 *d = next;
             }
         }
-        debug_assert_eq!(negative.len(), w);
         negative.iter().map(|&x| x as usize).collect()
     }
 
@@ -433,15 +431,22 @@ impl Block<'_> {
             }
         }
         isolated.sort_by_key(|b| b.below_lo);
-        Ok((self.refine(isolated, absolute)?, hi))
+        Ok((self.refine(isolated, absolute, floor)?, hi))
     }
 
     /// Laguerre iteration inside each isolating interval, towards its eigenvalue: for a
     /// polynomial with real roots the step in the direction of the count never passes the
     /// next root and converges cubically. A step leaving the interval is replaced by a split.
     /// Since the exact iteration is monotone, a count that reverses the direction after a
-    /// small step means the iterate sits in the round-off of `det T`: it is accepted.
-    fn refine(&self, mut brackets: Vec<Bracket>, absolute: f64) -> Result<Vec<f64>, ModalError> {
+    /// small step means the iterate sits in the round-off of `det T`: it is accepted, and so
+    /// is any reversal in an interval below `floor` (a rigid-body mode, whose round-off is
+    /// about `eps w²_max`, large relative to the eigenvalue).
+    fn refine(
+        &self,
+        mut brackets: Vec<Bracket>,
+        absolute: f64,
+        floor: f64,
+    ) -> Result<Vec<f64>, ModalError> {
         let degree = self.len() as f64;
         let mut values = vec![f64::NAN; brackets.len()];
         let mut shift: Vec<f64> = brackets.iter().map(|b| split(b.lo, b.hi)).collect();
@@ -468,7 +473,7 @@ impl Block<'_> {
                 }
                 if let Some((was_up, size)) = last[k]
                     && was_up != up
-                    && size <= STALL * s.abs()
+                    && (size <= STALL * s.abs() || b.hi <= floor)
                 {
                     values[k] = s;
                     continue;
