@@ -8,7 +8,7 @@
 //! damping `Phi^T C Phi + diag(2 zeta w)`. Full: the reduced coordinates themselves with `M`,
 //! `K`, `C + M Phi diag(2 zeta w) Phi^T M` (all elastic modes) and the offsets as a force.
 
-use super::dense::{matvec, spd_inverse};
+use super::dense::{cholesky_in_place, cholesky_solve, inverse_from_factor, matvec, spd_inverse};
 use super::{SolverKind, TransientError};
 use crate::assembly::{Assembly, LawSpec};
 use crate::laws::{Configuration, LinearSystem, State, dense};
@@ -169,11 +169,18 @@ pub(crate) fn source_vector(asm: &Assembly, source: SmoothSource) -> Vec<f64> {
 
 /// The Newmark (average acceleration) operator of one step length `h`, in the velocity form
 /// of the step (`S v1 = M vp + h/2 (f - K (q0 + h/2 v0)) - h/2 B g1`, `S = M + h/2 C +
-/// h^2/4 K`): `S^-1`, `h/2 S^-1 B` and `E = h/2 B^T S^-1 B`.
+/// h^2/4 K`): the Cholesky factor of `S` (and `S^-1` itself for the nominal step, applied at
+/// every step), `h/2 S^-1 B` and `E = h/2 B^T S^-1 B`.
 #[derive(Debug, Clone)]
 pub(crate) struct Operator {
     pub h: f64,
+    /// Cholesky factor of `S` (lower triangle, column-major).
+    pub factor: Vec<f64>,
+    /// `S^-1` when [`Operator::explicit`].
     pub sinv: Vec<f64>,
+    /// True when `sinv` holds `S^-1` (nominal step); partial steps at crossings solve with
+    /// `factor` instead, which saves the inversion.
+    pub explicit: bool,
     pub sinv_b_h: Vec<f64>,
     pub e: Vec<f64>,
 }
@@ -183,46 +190,55 @@ impl Operator {
     pub(crate) fn with_capacity(d: usize, p: usize) -> Operator {
         Operator {
             h: f64::NAN,
+            factor: vec![0.0; d * d],
             sinv: vec![0.0; d * d],
+            explicit: false,
             sinv_b_h: vec![0.0; d * p],
             e: vec![0.0; p * p],
         }
     }
 
-    /// Fills the operator for step `h` of `basis`; `scratch` holds at least `d*d` values.
+    /// Fills the operator for step `h` of `basis` (with `S^-1` when `explicit`); `scratch`
+    /// holds at least `d*d` values.
     pub(crate) fn fill(
         &mut self,
         basis: &Basis,
         h: f64,
+        explicit: bool,
         scratch: &mut [f64],
     ) -> Result<(), TransientError> {
         let d = basis.dim;
         let p = basis.smooth.len();
-        let s = &mut scratch[..d * d];
-        for j in 0..d {
-            for i in 0..d {
-                let idx = i + j * d;
-                let m = match &basis.mass {
-                    Some(m) => m[idx],
-                    None => f64::from(u8::from(i == j)),
-                };
-                let k = if basis.diagonal_stiffness {
-                    if i == j { basis.stiffness[i] } else { 0.0 }
-                } else {
-                    basis.stiffness[idx]
-                };
-                s[idx] = m + 0.5 * h * basis.damping[idx] + 0.25 * h * h * k;
-            }
+        let (hh, hh2) = (0.5 * h, 0.25 * h * h);
+        let s = &mut self.factor[..d * d];
+        for (x, c) in s.iter_mut().zip(&basis.damping[..d * d]) {
+            *x = hh * c;
         }
-        let sinv = &mut self.sinv[..d * d];
-        spd_inverse(s, d, sinv).map_err(|_| TransientError::Singular { step: h })?;
+        match &basis.mass {
+            Some(m) => s.iter_mut().zip(&m[..d * d]).for_each(|(x, m)| *x += m),
+            None => (0..d).for_each(|i| s[i + i * d] += 1.0),
+        }
+        if basis.diagonal_stiffness {
+            for i in 0..d {
+                s[i + i * d] += hh2 * basis.stiffness[i];
+            }
+        } else {
+            s.iter_mut()
+                .zip(&basis.stiffness[..d * d])
+                .for_each(|(x, k)| *x += hh2 * k);
+        }
+        cholesky_in_place(s, d).map_err(|_| TransientError::Singular { step: h })?;
+        let l = &self.factor[..d * d];
+        if explicit {
+            inverse_from_factor(l, d, &mut self.sinv, scratch);
+        }
+        self.explicit = explicit;
         for j in 0..p {
-            let (col, out) = (
-                &basis.nl[j * d..(j + 1) * d],
-                &mut self.sinv_b_h[j * d..(j + 1) * d],
-            );
-            matvec(sinv, d, d, col, out);
-            out.iter_mut().for_each(|x| *x *= 0.5 * h);
+            let out = &mut self.sinv_b_h[j * d..(j + 1) * d];
+            for (o, b) in out.iter_mut().zip(&basis.nl[j * d..(j + 1) * d]) {
+                *o = hh * b;
+            }
+            cholesky_solve(l, d, out);
         }
         for j in 0..p {
             for i in 0..p {
@@ -234,6 +250,16 @@ impl Operator {
         }
         self.h = h;
         Ok(())
+    }
+
+    /// `v = S^-1 r`.
+    pub(crate) fn apply(&self, d: usize, r: &[f64], v: &mut [f64]) {
+        if self.explicit {
+            matvec(&self.sinv, d, d, r, v);
+        } else {
+            v[..d].copy_from_slice(&r[..d]);
+            cholesky_solve(&self.factor, d, v);
+        }
     }
 }
 
@@ -472,7 +498,7 @@ pub(crate) fn build(
                 op: Operator::with_capacity(d, p),
             };
             let mut op = Operator::with_capacity(d, p);
-            op.fill(&basis, step, scratch)?;
+            op.fill(&basis, step, true, scratch)?;
             basis.op = op;
             Ok(basis)
         }
@@ -516,7 +542,7 @@ pub(crate) fn build(
             let mass = flat(&m);
             let mut mcopy = mass.clone();
             let mut mass_inv = vec![0.0; n * n];
-            spd_inverse(&mut mcopy, n, &mut mass_inv)
+            spd_inverse(&mut mcopy, n, &mut mass_inv, &mut vec![0.0; n * n])
                 .map_err(|i| TransientError::Singular { step: i as f64 })?;
             let mut minv_input = vec![0.0; n];
             matvec(&mass_inv, n, n, &input_r, &mut minv_input);
@@ -562,7 +588,7 @@ pub(crate) fn build(
                 op: Operator::with_capacity(d, p),
             };
             let mut op = Operator::with_capacity(d, p);
-            op.fill(&basis, step, scratch)?;
+            op.fill(&basis, step, true, scratch)?;
             basis.op = op;
             Ok(basis)
         }

@@ -56,57 +56,97 @@ pub(crate) fn dot(a: &[f64], b: &[f64]) -> f64 {
     (s[0] + s[1]) + (s[2] + s[3]) + tail
 }
 
-/// Inverse of a symmetric positive definite matrix by Cholesky: `a` is overwritten by the
-/// factor, `inv` receives `a^-1`. Returns the failing pivot index when `a` is not positive
-/// definite.
-pub(crate) fn spd_inverse(a: &mut [f64], d: usize, inv: &mut [f64]) -> Result<(), usize> {
-    // Lower Cholesky factor in the lower triangle (column-major: a[i + j d]).
-    for j in 0..d {
-        let mut s = a[j + j * d];
-        for k in 0..j {
-            s -= a[j + k * d] * a[j + k * d];
+/// Lower Cholesky factor `L` (`a = L L^T`) in place, in the lower triangle of the
+/// column-major `d x d` buffer `a` (the strict upper triangle is left as it was). Returns the
+/// failing pivot index when `a` is not positive definite.
+///
+/// Right-looking: every update is an `axpy` on a contiguous column tail, so the inner loops
+/// vectorize and carry no serial dependency (it runs at every crossing inside a step).
+pub(crate) fn cholesky_in_place(a: &mut [f64], d: usize) -> Result<(), usize> {
+    let a = &mut a[..d * d];
+    for k in 0..d {
+        let pivot = a[k + k * d];
+        if !(pivot > 0.0 && pivot.is_finite()) {
+            return Err(k);
         }
-        if s.is_nan() || s <= 0.0 {
-            return Err(j);
-        }
-        let l = s.sqrt();
-        a[j + j * d] = l;
-        for i in j + 1..d {
-            let mut s = a[i + j * d];
-            for k in 0..j {
-                s -= a[i + k * d] * a[j + k * d];
+        let l = pivot.sqrt();
+        let scale = 1.0 / l;
+        a[k + k * d] = l;
+        a[k * d + k + 1..(k + 1) * d]
+            .iter_mut()
+            .for_each(|x| *x *= scale);
+        let (head, tail) = a.split_at_mut((k + 1) * d);
+        let col_k = &head[k * d..];
+        for (jj, col_j) in tail.chunks_exact_mut(d).enumerate() {
+            let j = k + 1 + jj;
+            let f = col_k[j];
+            for (x, y) in col_j[j..].iter_mut().zip(&col_k[j..]) {
+                *x -= f * y;
             }
-            a[i + j * d] = s / l;
         }
     }
-    // Solve L L^T X = I column by column.
+    Ok(())
+}
+
+/// Solves `L L^T x = b` in place (`x` holds `b` on entry) with the factor of
+/// [`cholesky_in_place`].
+pub(crate) fn cholesky_solve(l: &[f64], d: usize, x: &mut [f64]) {
+    let x = &mut x[..d];
+    // L y = b: column-oriented forward substitution.
+    for j in 0..d {
+        let col = &l[j * d..(j + 1) * d];
+        let xj = x[j] / col[j];
+        x[j] = xj;
+        for (xr, c) in x[j + 1..].iter_mut().zip(&col[j + 1..]) {
+            *xr -= c * xj;
+        }
+    }
+    // L^T x = y: row i of L^T is column i of L.
+    for i in (0..d).rev() {
+        let col = &l[i * d..(i + 1) * d];
+        x[i] = (x[i] - dot(&col[i + 1..], &x[i + 1..])) / col[i];
+    }
+}
+
+/// `a^-1` from the Cholesky factor `l` of `a`; `work` holds at least `d*d` values.
+pub(crate) fn inverse_from_factor(l: &[f64], d: usize, inv: &mut [f64], work: &mut [f64]) {
+    let x = &mut work[..d * d];
+    let inv = &mut inv[..d * d];
+    // X = L^-1 (lower triangular), column c by forward substitution on the columns of L.
+    x.iter_mut().for_each(|v| *v = 0.0);
     for c in 0..d {
-        let x = &mut inv[c * d..(c + 1) * d];
-        x.iter_mut().for_each(|v| *v = 0.0);
-        x[c] = 1.0;
-        for i in 0..d {
-            let mut s = x[i];
-            for k in 0..i {
-                s -= a[i + k * d] * x[k];
+        let xc = &mut x[c * d..(c + 1) * d];
+        xc[c] = 1.0;
+        for i in c..d {
+            let col = &l[i * d..(i + 1) * d];
+            let xi = xc[i] / col[i];
+            xc[i] = xi;
+            for (xr, v) in xc[i + 1..].iter_mut().zip(&col[i + 1..]) {
+                *xr -= v * xi;
             }
-            x[i] = s / a[i + i * d];
-        }
-        for i in (0..d).rev() {
-            let mut s = x[i];
-            for k in i + 1..d {
-                s -= a[k + i * d] * x[k];
-            }
-            x[i] = s / a[i + i * d];
         }
     }
-    // Symmetrize against round-off.
+    // a^-1 = X^T X: entry (i, j), i >= j, is the dot of columns i and j of X over rows >= i.
     for j in 0..d {
-        for i in j + 1..d {
-            let m = 0.5 * (inv[i + j * d] + inv[j + i * d]);
-            inv[i + j * d] = m;
-            inv[j + i * d] = m;
+        for i in j..d {
+            let v = dot(&x[i * d + i..(i + 1) * d], &x[j * d + i..(j + 1) * d]);
+            inv[i + j * d] = v;
+            inv[j + i * d] = v;
         }
     }
+}
+
+/// Inverse of a symmetric positive definite matrix by Cholesky: `a` is overwritten by its
+/// factor, `inv` receives `a^-1`, `work` holds at least `d*d` values. Returns the failing pivot
+/// index when `a` is not positive definite.
+pub(crate) fn spd_inverse(
+    a: &mut [f64],
+    d: usize,
+    inv: &mut [f64],
+    work: &mut [f64],
+) -> Result<(), usize> {
+    cholesky_in_place(a, d)?;
+    inverse_from_factor(a, d, inv, work);
     Ok(())
 }
 
@@ -190,7 +230,7 @@ mod tests {
         let a0 = [4.0, 1.0, 0.0, 1.0, 3.0, 1.0, 0.0, 1.0, 2.0];
         let mut a = a0;
         let mut inv = [0.0; 9];
-        spd_inverse(&mut a, 3, &mut inv).unwrap();
+        spd_inverse(&mut a, 3, &mut inv, &mut [0.0; 9]).unwrap();
         for i in 0..3 {
             for j in 0..3 {
                 let s: f64 = (0..3).map(|k| a0[i + k * 3] * inv[k + j * 3]).sum();
@@ -206,6 +246,18 @@ mod tests {
             assert!((c - e).abs() < 1e-14);
         }
         let mut bad = [1.0, 2.0, 2.0, 1.0];
-        assert_eq!(spd_inverse(&mut bad, 2, &mut [0.0; 4]), Err(1));
+        assert_eq!(
+            spd_inverse(&mut bad, 2, &mut [0.0; 4], &mut [0.0; 4]),
+            Err(1)
+        );
+        // The factor solves the system as well.
+        let mut l = a0;
+        cholesky_in_place(&mut l, 3).unwrap();
+        let mut x = [1.0, 2.0, 3.0];
+        cholesky_solve(&l, 3, &mut x);
+        matvec(&a0, 3, 3, &x, &mut check);
+        for (c, e) in check.iter().zip([1.0, 2.0, 3.0]) {
+            assert!((c - e).abs() < 1e-14);
+        }
     }
 }

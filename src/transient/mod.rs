@@ -807,7 +807,7 @@ impl Simulator {
     fn advance(&mut self, h: f64, nominal: bool) -> Result<(), TransientError> {
         if !nominal {
             let b = &self.bases[self.current];
-            self.scratch_op.fill(b, h, &mut self.ws.scratch)?;
+            self.scratch_op.fill(b, h, false, &mut self.ws.scratch)?;
         }
         let b = &self.bases[self.current];
         let op = if nominal { &b.op } else { &self.scratch_op };
@@ -840,7 +840,7 @@ impl Simulator {
             }
         }
         // Linear end velocity (smooth forces of the step excluded).
-        matvec(&op.sinv, d, d, &ws.r, &mut ws.v1);
+        op.apply(d, &ws.r, &mut ws.v1);
         ws.g1.copy_from_slice(&self.g);
         // Smooth forces: solve w + E g(w) = w0 by Newton on the p measures.
         if p > 0 {
