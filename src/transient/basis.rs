@@ -388,12 +388,18 @@ pub(crate) fn build(
                     phi[i + j * n] = all.shapes[(i, mode)];
                 }
             }
-            let mut mphi = vec![0.0; n * d];
-            for j in 0..d {
-                for i in 0..n {
-                    mphi[i + j * n] = (0..n).map(|r| m[(i, r)] * phi[r + j * n]).sum();
+            // Sparse products: M Phi and C Phi from the triplets (O(nnz d)).
+            let sparse_times_phi = |triplets: &[(usize, usize, f64)]| -> Vec<f64> {
+                let mut out = vec![0.0; n * d];
+                for &(i, r, v) in triplets {
+                    for j in 0..d {
+                        out[i + j * n] += v * phi[r + j * n];
+                    }
                 }
-            }
+                out
+            };
+            let mphi = sparse_times_phi(&asm.mass_reduced);
+            let cphi = sparse_times_phi(&system.damping);
             let project = |v: &[f64]| -> Vec<f64> {
                 (0..d)
                     .map(|j| (0..n).map(|i| phi[i + j * n] * v[i]).sum())
@@ -404,17 +410,8 @@ pub(crate) fn build(
             let mut c_elements = vec![0.0; d * d];
             for b in 0..d {
                 for a in 0..d {
-                    let mut s = 0.0;
-                    for i in 0..n {
-                        let pa = phi[i + a * n];
-                        if pa == 0.0 {
-                            continue;
-                        }
-                        for r in 0..n {
-                            s += pa * c[(i, r)] * phi[r + b * n];
-                        }
-                    }
-                    c_elements[a + b * d] = s;
+                    c_elements[a + b * d] =
+                        super::dense::dot(&phi[a * n..(a + 1) * n], &cphi[b * n..(b + 1) * n]);
                 }
             }
             let mut c_modal = vec![0.0; d * d];
