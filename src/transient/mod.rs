@@ -183,6 +183,10 @@ pub struct Simulator {
     warnings: Vec<String>,
     track_energy: bool,
     energy: EnergyBalance,
+    /// The rates of the smooth forces' measures that the last step solved for, and the
+    /// forces' slopes there, `[w; g']` (the Newton predictor of the next step, also across a
+    /// switch of basis: the measures are physical); empty after initialization.
+    predictor: Vec<f64>,
 }
 
 #[derive(Debug, Clone)]
@@ -314,6 +318,7 @@ impl Simulator {
             warnings: Vec::new(),
             track_energy: false,
             energy: EnergyBalance::default(),
+            predictor: Vec::new(),
         })
     }
 
@@ -364,6 +369,7 @@ impl Simulator {
         self.steps = 0;
         self.switches = 0;
         self.torque = engine_torque;
+        self.predictor.clear();
         self.enter(&init.configuration)?;
         self.set_full_state(&init.angles, &init.speeds);
         self.recompute_acceleration();
@@ -554,6 +560,7 @@ impl Simulator {
             v: self.v[..d].to_vec(),
             a: self.a[..d].to_vec(),
             g: self.g.clone(),
+            predictor: self.predictor.clone(),
             energy: [
                 self.energy.engine_work,
                 self.energy.viscous,
@@ -600,6 +607,12 @@ impl Simulator {
                 "the basis dimension differs (other solver options)".into(),
             ));
         }
+        if !(s.predictor.is_empty() || s.predictor.len() == 2 * self.sources.len()) {
+            return Err(TransientError::State(
+                "the Newton predictor does not fit the model".into(),
+            ));
+        }
+        self.predictor.clone_from(&s.predictor);
         self.q[..d].copy_from_slice(&s.q);
         self.v[..d].copy_from_slice(&s.v);
         self.a[..d].copy_from_slice(&s.a);
@@ -790,6 +803,11 @@ impl Simulator {
     /// Makes the trial state of the last [`Simulator::advance`] the current one.
     fn commit(&mut self) {
         let ws = &mut self.ws;
+        if !ws.w.is_empty() {
+            self.predictor.clear();
+            self.predictor.extend_from_slice(&ws.w);
+            self.predictor.extend_from_slice(&ws.gd);
+        }
         std::mem::swap(&mut self.q, &mut ws.q1);
         std::mem::swap(&mut self.v, &mut ws.v1);
         std::mem::swap(&mut self.a, &mut ws.a1);
@@ -845,10 +863,24 @@ impl Simulator {
         // Smooth forces: solve w + E g(w) = w0 by Newton on the p measures.
         if p > 0 {
             matvec_t(&b.nl, d, p, &ws.v1, &mut ws.w0);
-            // Start from the linear predictor corrected by the forces of the last step.
+            // Start from the linear predictor corrected by the forces of the last step,
+            // `w0 - E g0`, or better, when the last step's solution `w_0` is known, from the
+            // solution of the step's equation with the forces linearized there (one reduced
+            // solve and no force evaluation; `ws.gd` holds their slopes at `w_0`).
             matvec(&op.e, p, p, &self.g, &mut ws.res);
             for j in 0..p {
                 ws.w[j] = ws.w0[j] - ws.res[j];
+            }
+            if let Some((last, slopes)) = self.predictor.split_at_checked(p) {
+                for j in 0..p {
+                    ws.res[j] = last[j] - ws.w[j];
+                }
+                ws.gd[..p].copy_from_slice(slopes);
+                if newton_direction(&op.e[..p * p], p, ws) {
+                    for j in 0..p {
+                        ws.w[j] = last[j] + ws.delta[j];
+                    }
+                }
             }
             let scale = ws.w0.iter().fold(1.0f64, |m, x| m.max(x.abs()));
             let mut converged = false;

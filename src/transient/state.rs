@@ -4,13 +4,15 @@
 //! FNV-1a 64-bit checksum of everything before it. The payload holds the dimensions (to reject
 //! a state of another model), the step count, held torque, switch count, configuration (one
 //! tag byte and one stage byte per coupling), the basis coordinates, velocities, accelerations,
-//! smooth forces and the energy accumulators.
+//! smooth forces, the energy accumulators and (version 2) the Newton predictor of the next
+//! step (empty, or the rates and slopes of the smooth forces). Version 1 buffers are read with
+//! an empty predictor.
 
 use super::TransientError;
 use crate::laws::{ClutchSide, ClutchState, MeshState, State};
 
 const MAGIC: &[u8; 4] = b"DLSS";
-const VERSION: u32 = 1;
+const VERSION: u32 = 2;
 
 /// A copy of a [`super::Simulator`]'s dynamic state (the cached bases are not part of it: they
 /// are rebuilt identically from the configuration).
@@ -27,6 +29,7 @@ pub struct SimulatorState {
     pub(super) v: Vec<f64>,
     pub(super) a: Vec<f64>,
     pub(super) g: Vec<f64>,
+    pub(super) predictor: Vec<f64>,
     pub(super) energy: [f64; 6],
 }
 
@@ -137,6 +140,10 @@ impl SimulatorState {
         for x in self.energy {
             p.extend_from_slice(&x.to_bits().to_le_bytes());
         }
+        p.extend_from_slice(&(self.predictor.len() as u32).to_le_bytes());
+        for x in &self.predictor {
+            p.extend_from_slice(&x.to_bits().to_le_bytes());
+        }
         let mut out = Vec::with_capacity(p.len() + 24);
         out.extend_from_slice(MAGIC);
         out.extend_from_slice(&VERSION.to_le_bytes());
@@ -155,9 +162,9 @@ impl SimulatorState {
             return Err(bad("not a Driveline simulator state (bad magic)"));
         }
         let version = u32::from_le_bytes(bytes[4..8].try_into().expect("4 bytes"));
-        if version != VERSION {
+        if version != VERSION && version != 1 {
             return Err(TransientError::State(format!(
-                "state format version {version}, this build reads version {VERSION}"
+                "state format version {version}, this build reads versions 1 to {VERSION}"
             )));
         }
         let len = u64::from_le_bytes(bytes[8..16].try_into().expect("8 bytes"));
@@ -193,6 +200,7 @@ impl SimulatorState {
         for e in &mut energy {
             *e = r.f64()?;
         }
+        let predictor = if version >= 2 { r.vec()? } else { Vec::new() };
         if r.at != r.bytes.len() {
             return Err(bad("trailing bytes in the payload"));
         }
@@ -208,7 +216,48 @@ impl SimulatorState {
             v,
             a,
             g,
+            predictor,
             energy,
         })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn sample(predictor: Vec<f64>) -> SimulatorState {
+        SimulatorState {
+            reduced_dim: 3,
+            couplings: 1,
+            initialized: true,
+            steps: 7,
+            torque: 12.5,
+            switches: 2,
+            configuration: vec![State::Mesh(MeshState::Open)],
+            q: vec![1.0, 2.0],
+            v: vec![0.5, -0.5],
+            a: vec![0.0, 1.0],
+            g: vec![3.0],
+            predictor,
+            energy: [1.0, 2.0, 3.0, 4.0, 5.0, 6.0],
+        }
+    }
+
+    #[test]
+    fn states_round_trip_and_version_1_reads_with_an_empty_predictor() {
+        let s = sample(vec![0.25, 4.0]);
+        assert_eq!(SimulatorState::from_bytes(&s.to_bytes()).unwrap(), s);
+        // A version 1 buffer: the same payload without the predictor vector.
+        let v2 = sample(Vec::new()).to_bytes();
+        let payload = &v2[16..v2.len() - 8 - 4];
+        let mut v1 = Vec::new();
+        v1.extend_from_slice(MAGIC);
+        v1.extend_from_slice(&1u32.to_le_bytes());
+        v1.extend_from_slice(&(payload.len() as u64).to_le_bytes());
+        v1.extend_from_slice(payload);
+        let sum = fnv1a(&v1);
+        v1.extend_from_slice(&sum.to_le_bytes());
+        assert_eq!(SimulatorState::from_bytes(&v1).unwrap(), sample(Vec::new()));
     }
 }
