@@ -1,7 +1,8 @@
 //! Cost of one fmi2DoStep through the C ABI (1 ms communication step = 10 internal steps of
 //! 1e-4 s, default model, 20 modes), against the same 10 native Simulator steps. Both replay the
 //! same first second of simulated time (a fresh instance every 1000 steps, not timed), so the
-//! operating point does not drift with the number of iterations criterion chooses.
+//! operating point does not drift with the number of iterations criterion chooses. A third case
+//! steps one instance at a constant 60 N·m (no crossings).
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use driveline::model::Model;
@@ -60,6 +61,17 @@ fn bench(c: &mut Criterion) {
                 elapsed += start.elapsed();
             }
             elapsed
+        })
+    });
+    // Steady drive for comparison: constant 60 N·m, no rattle (the loose gears rest on their
+    // drag flanks), measured on one instance that keeps running.
+    c.bench_function("fmi2DoStep 1 ms, steady 60 N·m (10 x 1e-4 s, 20 modes)", |b| {
+        let mut fmu = fresh_fmu();
+        fmu.set_real(vr("engine_torque"), 60.0).unwrap();
+        let mut k = 0u64;
+        b.iter(|| {
+            fmu.do_step(k as f64 * 1e-3, 1e-3).unwrap();
+            k += 1;
         })
     });
     let fresh_sim = || {
