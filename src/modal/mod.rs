@@ -119,7 +119,7 @@ pub fn solve(
 pub enum Method {
     /// Dense shift-invert solution, all modes.
     Dense,
-    /// Sturm counts, Newton steps and twisted factorizations on a pencil that is tridiagonal
+    /// Sturm counts, Laguerre steps and twisted factorizations on a pencil that is tridiagonal
     /// in the order of a path through the coupling graph (shaft chains).
     Tridiagonal,
     /// Block shift-invert Krylov iteration on a sparse factorization, lowest modes.

@@ -52,7 +52,7 @@ const LANES: usize = 32;
 /// A reversal of the direction after a step below this, relative, ends the iteration.
 const STALL: f64 = 1e-8;
 
-/// Rounds of counts or Newton steps before giving up (bisection alone needs about 110 to
+/// Rounds of counts or Laguerre steps before giving up (bisection alone needs about 110 to
 /// shrink an interval from 1e300 to one ulp).
 const MAX_ROUNDS: usize = 400;
 
