@@ -65,15 +65,18 @@ fn bench(c: &mut Criterion) {
     });
     // Steady drive for comparison: constant 60 N·m, no rattle (the loose gears rest on their
     // drag flanks), measured on one instance that keeps running.
-    c.bench_function("fmi2DoStep 1 ms, steady 60 N·m (10 x 1e-4 s, 20 modes)", |b| {
-        let mut fmu = fresh_fmu();
-        fmu.set_real(vr("engine_torque"), 60.0).unwrap();
-        let mut k = 0u64;
-        b.iter(|| {
-            fmu.do_step(k as f64 * 1e-3, 1e-3).unwrap();
-            k += 1;
-        })
-    });
+    c.bench_function(
+        "fmi2DoStep 1 ms, steady 60 N·m (10 x 1e-4 s, 20 modes)",
+        |b| {
+            let mut fmu = fresh_fmu();
+            fmu.set_real(vr("engine_torque"), 60.0).unwrap();
+            let mut k = 0u64;
+            b.iter(|| {
+                fmu.do_step(k as f64 * 1e-3, 1e-3).unwrap();
+                k += 1;
+            })
+        },
+    );
     let fresh_sim = || {
         let mut s = Simulator::new(&model, SolverOptions::default()).unwrap();
         s.initialize(RPM, torque(0)).unwrap();
