@@ -313,6 +313,23 @@ pub(crate) struct Basis {
     pub op: Operator,
 }
 
+/// The product of the sparse `n x n` matrix of `triplets` (duplicates summed) with the `n x
+/// cols` matrix of entries `x(row, col)`, column-major: O(nnz cols).
+fn sparse_times(
+    triplets: &[(usize, usize, f64)],
+    n: usize,
+    cols: usize,
+    x: impl Fn(usize, usize) -> f64,
+) -> Vec<f64> {
+    let mut out = vec![0.0; n * cols];
+    for &(i, r, v) in triplets {
+        for j in 0..cols {
+            out[i + j * n] += v * x(r, j);
+        }
+    }
+    out
+}
+
 /// Builds the basis of a configuration.
 #[allow(clippy::too_many_arguments)]
 pub(crate) fn build(
@@ -328,9 +345,7 @@ pub(crate) fn build(
     let n = asm.reduced_dim;
     let system = LinearSystem::new(asm, cfg);
     let all = modal::solve_system(asm, &system, None)?;
-    let m = dense(n, &asm.mass_reduced);
     let k = dense(n, &system.stiffness);
-    let c = dense(n, &system.damping);
     let omega_all: Vec<f64> = all.eigenvalues.iter().map(|l| l.max(0.0).sqrt()).collect();
     let rigid = all.rigid_body_count();
     let p = sources.len();
@@ -388,18 +403,8 @@ pub(crate) fn build(
                     phi[i + j * n] = all.shapes[(i, mode)];
                 }
             }
-            // Sparse products: M Phi and C Phi from the triplets (O(nnz d)).
-            let sparse_times_phi = |triplets: &[(usize, usize, f64)]| -> Vec<f64> {
-                let mut out = vec![0.0; n * d];
-                for &(i, r, v) in triplets {
-                    for j in 0..d {
-                        out[i + j * n] += v * phi[r + j * n];
-                    }
-                }
-                out
-            };
-            let mphi = sparse_times_phi(&asm.mass_reduced);
-            let cphi = sparse_times_phi(&system.damping);
+            let mphi = sparse_times(&asm.mass_reduced, n, d, |r, j| phi[r + j * n]);
+            let cphi = sparse_times(&system.damping, n, d, |r, j| phi[r + j * n]);
             let project = |v: &[f64]| -> Vec<f64> {
                 (0..d)
                     .map(|j| (0..n).map(|i| phi[i + j * n] * v[i]).sum())
@@ -511,12 +516,7 @@ pub(crate) fn build(
                 v
             };
             // C_modal = M Phi diag(2 zeta w) Phi^T M over the elastic modes.
-            let mut mphi_all = vec![0.0; n * n];
-            for j in 0..n {
-                for i in 0..n {
-                    mphi_all[i + j * n] = (0..n).map(|r| m[(i, r)] * all.shapes[(r, j)]).sum();
-                }
-            }
+            let mphi_all = sparse_times(&asm.mass_reduced, n, n, |r, j| all.shapes[(r, j)]);
             let mut c_modal = vec![0.0; n * n];
             for j in rigid..n {
                 let f = 2.0 * mode_damping(j - rigid) * omega_all[j];
@@ -530,13 +530,13 @@ pub(crate) fn build(
                     }
                 }
             }
-            let c_elements = flat(&c);
+            let c_elements = flat(&dense(n, &system.damping));
             let damping = c_elements
                 .iter()
                 .zip(&c_modal)
                 .map(|(a, b)| a + b)
                 .collect();
-            let mass = flat(&m);
+            let mass = flat(&dense(n, &asm.mass_reduced));
             let mut mcopy = mass.clone();
             let mut mass_inv = vec![0.0; n * n];
             spd_inverse(&mut mcopy, n, &mut mass_inv, &mut vec![0.0; n * n])
