@@ -131,19 +131,19 @@ impl SimulatorState {
             p.push(t);
             p.push(st);
         }
-        for v in [&self.q, &self.v, &self.a, &self.g] {
+        let put_vec = |p: &mut Vec<u8>, v: &[f64]| {
             p.extend_from_slice(&(v.len() as u32).to_le_bytes());
-            for x in v.iter() {
+            for x in v {
                 p.extend_from_slice(&x.to_bits().to_le_bytes());
             }
+        };
+        for v in [&self.q, &self.v, &self.a, &self.g] {
+            put_vec(&mut p, v);
         }
         for x in self.energy {
             p.extend_from_slice(&x.to_bits().to_le_bytes());
         }
-        p.extend_from_slice(&(self.predictor.len() as u32).to_le_bytes());
-        for x in &self.predictor {
-            p.extend_from_slice(&x.to_bits().to_le_bytes());
-        }
+        put_vec(&mut p, &self.predictor);
         let mut out = Vec::with_capacity(p.len() + 24);
         out.extend_from_slice(MAGIC);
         out.extend_from_slice(&VERSION.to_le_bytes());
