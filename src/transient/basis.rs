@@ -8,7 +8,10 @@
 //! damping `Phi^T C Phi + diag(2 zeta w)`. Full: the reduced coordinates themselves with `M`,
 //! `K`, `C + M Phi diag(2 zeta w) Phi^T M` (all elastic modes) and the offsets as a force.
 
-use super::dense::{cholesky_in_place, cholesky_solve, inverse_from_factor, matvec, spd_inverse};
+use super::dense::{
+    back_substitute, cholesky_in_place, dot, forward_substitute, inverse_from_factor, matvec,
+    matvec_t, spd_inverse,
+};
 use super::{SolverKind, TransientError};
 use crate::assembly::{Assembly, LawSpec};
 use crate::laws::{Configuration, LinearSystem, State, dense};
@@ -169,8 +172,13 @@ pub(crate) fn source_vector(asm: &Assembly, source: SmoothSource) -> Vec<f64> {
 
 /// The Newmark (average acceleration) operator of one step length `h`, in the velocity form
 /// of the step (`S v1 = M vp + h/2 (f - K (q0 + h/2 v0)) - h/2 B g1`, `S = M + h/2 C +
-/// h^2/4 K`): the Cholesky factor of `S` (and `S^-1` itself for the nominal step, applied at
-/// every step), `h/2 S^-1 B` and `E = h/2 B^T S^-1 B`.
+/// h^2/4 K`), and `E = h/2 B^T S^-1 B`, the smooth forces' equation in their measures.
+///
+/// Two forms. Explicit (the nominal step, applied at every step): `S^-1` and `h/2 S^-1 B`.
+/// Factored (the partial steps at crossings, used once): the Cholesky factor `L` of `S` and
+/// `Y = L^-1 B`, so that `E = h/2 Y^T Y`, the linear part of the step is `z = L^-1 r`, its
+/// measures `Y^T z`, and the end velocity `L^-T (z - h/2 Y g1)`: one forward substitution per
+/// column of B and no inversion.
 #[derive(Debug, Clone)]
 pub(crate) struct Operator {
     pub h: f64,
@@ -178,10 +186,10 @@ pub(crate) struct Operator {
     pub factor: Vec<f64>,
     /// `S^-1` when [`Operator::explicit`].
     pub sinv: Vec<f64>,
-    /// True when `sinv` holds `S^-1` (nominal step); partial steps at crossings solve with
-    /// `factor` instead, which saves the inversion.
+    /// True for the explicit form.
     pub explicit: bool,
-    pub sinv_b_h: Vec<f64>,
+    /// `h/2 S^-1 B` (explicit) or `L^-1 B` (factored), `d x p`.
+    pub columns: Vec<f64>,
     pub e: Vec<f64>,
 }
 
@@ -193,13 +201,13 @@ impl Operator {
             factor: vec![0.0; d * d],
             sinv: vec![0.0; d * d],
             explicit: false,
-            sinv_b_h: vec![0.0; d * p],
+            columns: vec![0.0; d * p],
             e: vec![0.0; p * p],
         }
     }
 
-    /// Fills the operator for step `h` of `basis` (with `S^-1` when `explicit`); `scratch`
-    /// holds at least `d*d` values.
+    /// Fills the operator for step `h` of `basis` (the explicit form when `explicit`);
+    /// `scratch` holds at least `d*d` values.
     pub(crate) fn fill(
         &mut self,
         basis: &Basis,
@@ -229,36 +237,60 @@ impl Operator {
         }
         cholesky_in_place(s, d).map_err(|_| TransientError::Singular { step: h })?;
         let l = &self.factor[..d * d];
-        if explicit {
-            inverse_from_factor(l, d, &mut self.sinv, scratch);
-        }
         self.explicit = explicit;
-        for j in 0..p {
-            let out = &mut self.sinv_b_h[j * d..(j + 1) * d];
-            for (o, b) in out.iter_mut().zip(&basis.nl[j * d..(j + 1) * d]) {
-                *o = hh * b;
-            }
-            cholesky_solve(l, d, out);
+        let columns = &mut self.columns[..d * p];
+        columns.copy_from_slice(&basis.nl[..d * p]);
+        for col in columns.chunks_exact_mut(d) {
+            forward_substitute(l, d, col);
         }
+        // E = h/2 B^T S^-1 B = h/2 Y^T Y.
         for j in 0..p {
             for i in 0..p {
-                self.e[i + j * p] = super::dense::dot(
-                    &basis.nl[i * d..(i + 1) * d],
-                    &self.sinv_b_h[j * d..(j + 1) * d],
-                );
+                self.e[i + j * p] =
+                    hh * dot(&columns[i * d..(i + 1) * d], &columns[j * d..(j + 1) * d]);
+            }
+        }
+        if explicit {
+            inverse_from_factor(l, d, &mut self.sinv, scratch);
+            for col in columns.chunks_exact_mut(d) {
+                back_substitute(l, d, col);
+                col.iter_mut().for_each(|x| *x *= hh);
             }
         }
         self.h = h;
         Ok(())
     }
 
-    /// `v = S^-1 r`.
-    pub(crate) fn apply(&self, d: usize, r: &[f64], v: &mut [f64]) {
+    /// The linear part of the step from `r`: `S^-1 r` (explicit) or `L^-1 r` (factored).
+    pub(crate) fn linear(&self, d: usize, r: &[f64], out: &mut [f64]) {
         if self.explicit {
-            matvec(&self.sinv, d, d, r, v);
+            matvec(&self.sinv, d, d, r, out);
         } else {
-            v[..d].copy_from_slice(&r[..d]);
-            cholesky_solve(&self.factor, d, v);
+            out[..d].copy_from_slice(&r[..d]);
+            forward_substitute(&self.factor, d, out);
+        }
+    }
+
+    /// The smooth forces' measures of the linear part `x` of the step (`B^T S^-1 r` both
+    /// ways; `nl` is the basis' `B`).
+    pub(crate) fn measures(&self, nl: &[f64], d: usize, p: usize, x: &[f64], w: &mut [f64]) {
+        let cols = if self.explicit { nl } else { &self.columns };
+        matvec_t(cols, d, p, x, w);
+    }
+
+    /// The end velocity from the linear part `x` (in place) and the smooth forces `g` of the
+    /// step.
+    pub(crate) fn finish(&self, d: usize, g: &[f64], x: &mut [f64]) {
+        let x = &mut x[..d];
+        let scale = if self.explicit { 1.0 } else { 0.5 * self.h };
+        for (col, &gj) in self.columns.chunks_exact(d).zip(g) {
+            let f = scale * gj;
+            for (v, c) in x.iter_mut().zip(col) {
+                *v -= c * f;
+            }
+        }
+        if !self.explicit {
+            back_substitute(&self.factor, d, x);
         }
     }
 }

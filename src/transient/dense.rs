@@ -39,6 +39,30 @@ pub(crate) fn matvec_t(a: &[f64], rows: usize, cols: usize, x: &[f64], out: &mut
     }
 }
 
+/// `out[k] = a[:, columns[k]] . x` for the column-major `rows x _` matrix `a`, four columns
+/// per pass over `x`.
+#[inline]
+pub(crate) fn column_dots(a: &[f64], rows: usize, columns: &[usize], x: &[f64], out: &mut [f64]) {
+    let x = &x[..rows];
+    let col = |c: usize| &a[c * rows..(c + 1) * rows];
+    let mut quads = columns.chunks_exact(4);
+    let mut outs = out.chunks_exact_mut(4);
+    for (q, o) in (&mut quads).zip(&mut outs) {
+        let (c0, c1, c2, c3) = (col(q[0]), col(q[1]), col(q[2]), col(q[3]));
+        let mut s = [0.0f64; 4];
+        for i in 0..rows {
+            s[0] += c0[i] * x[i];
+            s[1] += c1[i] * x[i];
+            s[2] += c2[i] * x[i];
+            s[3] += c3[i] * x[i];
+        }
+        o.copy_from_slice(&s);
+    }
+    for (&c, o) in quads.remainder().iter().zip(outs.into_remainder()) {
+        *o = dot(col(c), x);
+    }
+}
+
 /// Dot product (four partial sums, so that it vectorizes).
 #[inline]
 pub(crate) fn dot(a: &[f64], b: &[f64]) -> f64 {
@@ -60,48 +84,65 @@ pub(crate) fn dot(a: &[f64], b: &[f64]) -> f64 {
 /// column-major `d x d` buffer `a` (the strict upper triangle is left as it was). Returns the
 /// failing pivot index when `a` is not positive definite.
 ///
-/// Right-looking: every update is an `axpy` on a contiguous column tail, so the inner loops
-/// vectorize and carry no serial dependency (it runs at every crossing inside a step).
+/// Left-looking, two earlier columns per pass over the column being formed: the matrices are
+/// small (the retained modes, at every crossing inside a step), so the cost is the loops'
+/// overhead and halving the number of passes matters more than blocking.
 pub(crate) fn cholesky_in_place(a: &mut [f64], d: usize) -> Result<(), usize> {
     let a = &mut a[..d * d];
-    for k in 0..d {
-        let pivot = a[k + k * d];
-        if !(pivot > 0.0 && pivot.is_finite()) {
-            return Err(k);
-        }
-        let l = pivot.sqrt();
-        let scale = 1.0 / l;
-        a[k + k * d] = l;
-        a[k * d + k + 1..(k + 1) * d]
-            .iter_mut()
-            .for_each(|x| *x *= scale);
-        let (head, tail) = a.split_at_mut((k + 1) * d);
-        let col_k = &head[k * d..];
-        for (jj, col_j) in tail.chunks_exact_mut(d).enumerate() {
-            let j = k + 1 + jj;
-            let f = col_k[j];
-            for (x, y) in col_j[j..].iter_mut().zip(&col_k[j..]) {
-                *x -= f * y;
+    for j in 0..d {
+        let (done, rest) = a.split_at_mut(j * d);
+        let cj = &mut rest[j..d];
+        let mut pairs = done.chunks_exact(2 * d);
+        for pair in &mut pairs {
+            let (c0, c1) = pair.split_at(d);
+            let (c0, c1) = (&c0[j..], &c1[j..]);
+            let (f0, f1) = (c0[0], c1[0]);
+            for ((x, u), v) in cj.iter_mut().zip(c0).zip(c1) {
+                *x -= u * f0 + v * f1;
             }
         }
+        if let Some(c0) = pairs.remainder().get(j..d) {
+            let f0 = c0[0];
+            for (x, u) in cj.iter_mut().zip(c0) {
+                *x -= u * f0;
+            }
+        }
+        let pivot = cj[0];
+        if !(pivot > 0.0 && pivot.is_finite()) {
+            return Err(j);
+        }
+        let l = pivot.sqrt();
+        cj[0] = l;
+        let scale = 1.0 / l;
+        cj[1..].iter_mut().for_each(|x| *x *= scale);
     }
     Ok(())
 }
 
-/// Solves `L L^T x = b` in place (`x` holds `b` on entry) with the factor of
-/// [`cholesky_in_place`].
-pub(crate) fn cholesky_solve(l: &[f64], d: usize, x: &mut [f64]) {
+/// Solves `L y = b` in place (`x` holds `b` on entry) with the factor of
+/// [`cholesky_in_place`]: column-oriented, two columns per pass.
+pub(crate) fn forward_substitute(l: &[f64], d: usize, x: &mut [f64]) {
     let x = &mut x[..d];
-    // L y = b: column-oriented forward substitution.
-    for j in 0..d {
-        let col = &l[j * d..(j + 1) * d];
-        let xj = x[j] / col[j];
-        x[j] = xj;
-        for (xr, c) in x[j + 1..].iter_mut().zip(&col[j + 1..]) {
-            *xr -= c * xj;
+    let mut j = 0;
+    while j + 2 <= d {
+        let (c0, c1) = (&l[j * d..(j + 1) * d], &l[(j + 1) * d..(j + 2) * d]);
+        let x0 = x[j] / c0[j];
+        let x1 = (x[j + 1] - c0[j + 1] * x0) / c1[j + 1];
+        x[j] = x0;
+        x[j + 1] = x1;
+        for ((xr, u), v) in x[j + 2..].iter_mut().zip(&c0[j + 2..]).zip(&c1[j + 2..]) {
+            *xr -= u * x0 + v * x1;
         }
+        j += 2;
     }
-    // L^T x = y: row i of L^T is column i of L.
+    if j < d {
+        x[j] /= l[j + j * d];
+    }
+}
+
+/// Solves `L^T x = y` in place (`x` holds `y` on entry): row `i` of `L^T` is column `i` of `L`.
+pub(crate) fn back_substitute(l: &[f64], d: usize, x: &mut [f64]) {
+    let x = &mut x[..d];
     for i in (0..d).rev() {
         let col = &l[i * d..(i + 1) * d];
         x[i] = (x[i] - dot(&col[i + 1..], &x[i + 1..])) / col[i];
@@ -148,35 +189,6 @@ pub(crate) fn spd_inverse(
     cholesky_in_place(a, d)?;
     inverse_from_factor(a, d, inv, work);
     Ok(())
-}
-
-/// Solves `a x = b` in place by Gaussian elimination without pivoting, for matrices whose
-/// leading minors are known to be positive (`I + E D` with `E` positive semi-definite and `D >=
-/// 0` diagonal); false (with `a` and `b` overwritten) at a pivot that is not positive and
-/// finite.
-pub(crate) fn solve_unpivoted(a: &mut [f64], p: usize, b: &mut [f64]) -> bool {
-    for col in 0..p {
-        let d = a[col + col * p];
-        if !(d > 0.0 && d.is_finite()) {
-            return false;
-        }
-        let inv = 1.0 / d;
-        for r in col + 1..p {
-            let f = a[r + col * p] * inv;
-            for c in col + 1..p {
-                a[r + c * p] -= f * a[col + c * p];
-            }
-            b[r] -= f * b[col];
-        }
-    }
-    for r in (0..p).rev() {
-        let mut s = b[r];
-        for c in r + 1..p {
-            s -= a[r + c * p] * b[c];
-        }
-        b[r] = s / a[r + r * p];
-    }
-    true
 }
 
 /// Solves `a x = b` in place (`b` becomes `x`) by Gaussian elimination with partial pivoting;
@@ -254,10 +266,48 @@ mod tests {
         let mut l = a0;
         cholesky_in_place(&mut l, 3).unwrap();
         let mut x = [1.0, 2.0, 3.0];
-        cholesky_solve(&l, 3, &mut x);
+        forward_substitute(&l, 3, &mut x);
+        back_substitute(&l, 3, &mut x);
         matvec(&a0, 3, 3, &x, &mut check);
         for (c, e) in check.iter().zip([1.0, 2.0, 3.0]) {
             assert!((c - e).abs() < 1e-14);
+        }
+    }
+
+    /// The paired loops of the factor and the substitutions, at odd and even sizes: a
+    /// tridiagonal SPD matrix (2 on the diagonal, -1 beside it, plus 1e-3 I) is factored, the
+    /// factor's product is the matrix, and the solve of `a x = a x_known` returns `x_known`
+    /// within the condition number (< 4/1e-3) times the rounding.
+    #[test]
+    fn factor_and_substitutions_at_odd_and_even_sizes() {
+        for d in [1usize, 2, 5, 22, 23] {
+            let mut a = vec![0.0; d * d];
+            for i in 0..d {
+                a[i + i * d] = 2.001;
+                if i + 1 < d {
+                    a[i + 1 + i * d] = -1.0;
+                    a[i + (i + 1) * d] = -1.0;
+                }
+            }
+            let mut l = a.clone();
+            cholesky_in_place(&mut l, d).unwrap();
+            for i in 0..d {
+                for j in 0..=i {
+                    let s: f64 = (0..=j).map(|k| l[i + k * d] * l[j + k * d]).sum();
+                    assert!((s - a[i + j * d]).abs() < 1e-14, "d {d} ({i}, {j})");
+                }
+            }
+            let known: Vec<f64> = (0..d).map(|i| (i as f64 * 0.7).sin() + 0.3).collect();
+            let mut x = vec![0.0; d];
+            matvec(&a, d, d, &known, &mut x);
+            forward_substitute(&l, d, &mut x);
+            back_substitute(&l, d, &mut x);
+            for (xi, ki) in x.iter().zip(&known) {
+                assert!(
+                    (xi - ki).abs() < 4e3 * 1e-15 * d as f64,
+                    "d {d}: {xi} vs {ki}"
+                );
+            }
         }
     }
 }

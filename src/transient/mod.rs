@@ -17,6 +17,7 @@
 mod basis;
 mod dense;
 mod initial;
+mod measures;
 pub mod run;
 pub mod scenario;
 mod state;
@@ -33,7 +34,7 @@ use crate::assembly::{Assembly, AssemblyError, LawSpec};
 use crate::laws::{self, Configuration, State};
 use crate::model::Model;
 use basis::{Basis, Operator, Retained, SmoothSource};
-use dense::{dot, matvec, matvec_t};
+use dense::{column_dots, dot, matvec, matvec_t};
 use std::collections::HashMap;
 
 /// Which integrator to use.
@@ -205,10 +206,9 @@ struct Workspace {
     w: Vec<f64>,
     w0: Vec<f64>,
     gd: Vec<f64>,
-    res: Vec<f64>,
-    delta: Vec<f64>,
-    jac: Vec<f64>,
     scratch: Vec<f64>,
+    /// Elastic part of the switching couplings' measures at the end of the trial step.
+    ends: Vec<f64>,
     energy1: EnergyBalance,
 }
 
@@ -265,7 +265,7 @@ impl Simulator {
                 sources.push((s, basis::source_vector(&assembly, s)));
             }
         }
-        let switching = assembly
+        let switching: Vec<usize> = assembly
             .couplings
             .iter()
             .enumerate()
@@ -273,6 +273,16 @@ impl Simulator {
             .map(|(i, _)| i)
             .collect();
         let p = sources.len();
+        if p > measures::MAX_SMOOTH {
+            return Err(TransientError::Option {
+                field: "model",
+                reason: format!(
+                    "{p} smooth forces (clutch frictions, constant drags, road loads); a step \
+                     carries at most {}",
+                    measures::MAX_SMOOTH
+                ),
+            });
+        }
         let key = Configuration::default_for(&assembly);
         let v = |len: usize| vec![0.0; len];
         let ws = Workspace {
@@ -289,10 +299,8 @@ impl Simulator {
             w: v(p),
             w0: v(p),
             gd: v(p),
-            res: v(p),
-            delta: v(p),
-            jac: v(p * p),
             scratch: v(n * n),
+            ends: v(switching.len()),
             energy1: EnergyBalance::default(),
         };
         Ok(Simulator {
@@ -857,93 +865,31 @@ impl Simulator {
                 ws.r[i] += hh * (b.load[i] + b.input[i] * tau - ws.y[i]);
             }
         }
-        // Linear end velocity (smooth forces of the step excluded).
-        op.apply(d, &ws.r, &mut ws.v1);
+        // The linear part of the step (smooth forces of the step excluded).
+        op.linear(d, &ws.r, &mut ws.v1);
         ws.g1.copy_from_slice(&self.g);
         // Smooth forces: solve w + E g(w) = w0 by Newton on the p measures.
         if p > 0 {
-            matvec_t(&b.nl, d, p, &ws.v1, &mut ws.w0);
-            // Start from the linear predictor corrected by the forces of the last step,
-            // `w0 - E g0`, or better, when the last step's solution `w_0` is known, from the
-            // solution of the step's equation with the forces linearized there (one reduced
-            // solve and no force evaluation; `ws.gd` holds their slopes at `w_0`).
-            matvec(&op.e, p, p, &self.g, &mut ws.res);
-            for j in 0..p {
-                ws.w[j] = ws.w0[j] - ws.res[j];
-            }
-            if let Some((last, slopes)) = self.predictor.split_at_checked(p) {
-                for j in 0..p {
-                    ws.res[j] = last[j] - ws.w[j];
-                }
-                ws.gd[..p].copy_from_slice(slopes);
-                if newton_direction(&op.e[..p * p], p, ws) {
-                    for j in 0..p {
-                        ws.w[j] = last[j] + ws.delta[j];
-                    }
-                }
-            }
-            let scale = ws.w0.iter().fold(1.0f64, |m, x| m.max(x.abs()));
-            let mut converged = false;
-            let e = &op.e[..p * p];
-            let residual = |ws: &mut Workspace, w: &[f64]| -> f64 {
-                for j in 0..p {
-                    let (gj, dj) = b.smooth[j].eval(w[j]);
-                    ws.g1[j] = gj;
-                    ws.gd[j] = dj;
-                }
-                let res = &mut ws.res[..p];
-                for ((r, wj), w0) in res.iter_mut().zip(&w[..p]).zip(&ws.w0[..p]) {
-                    *r = wj - w0;
-                }
-                for (col, &g) in e.chunks_exact(p).zip(&ws.g1[..p]) {
-                    for (r, c) in res.iter_mut().zip(col) {
-                        *r += c * g;
-                    }
-                }
-                res.iter().fold(0.0f64, |m, r| m.max(r.abs()))
+            op.measures(&b.nl, d, p, &ws.v1, &mut ws.w0);
+            let equation = measures::Equation {
+                e: &op.e[..p * p],
+                laws: &b.smooth,
+                w0: &ws.w0[..p],
             };
-            let mut wv = std::mem::take(&mut ws.w);
-            let mut norm = residual(ws, &wv);
-            for _ in 0..60 {
-                if norm <= 1e-13 * scale {
-                    converged = true;
-                    break;
-                }
-                if !newton_direction(e, p, ws) {
-                    break;
-                }
-                let mut lambda = 1.0;
-                let mut trial = 0;
-                loop {
-                    for j in 0..p {
-                        wv[j] += lambda * ws.delta[j];
-                    }
-                    let new_norm = residual(ws, &wv);
-                    if new_norm < norm || trial >= 30 {
-                        norm = new_norm;
-                        break;
-                    }
-                    for j in 0..p {
-                        wv[j] -= lambda * ws.delta[j];
-                    }
-                    lambda *= 0.5;
-                    trial += 1;
-                }
-            }
-            ws.w = wv;
-            if !converged && norm > 1e-9 * scale {
+            let unknowns = measures::Unknowns {
+                predictor: &self.predictor,
+                w: &mut ws.w,
+                g: &mut ws.g1,
+                gd: &mut ws.gd,
+            };
+            if !measures::solve(&equation, unknowns) {
                 return Err(TransientError::NoConvergence {
                     time: self.steps as f64 * self.options.step,
                 });
             }
-            // v1 -= h/2 S^-1 B g1
-            let v1 = &mut ws.v1[..d];
-            for (col, &g) in op.sinv_b_h.chunks_exact(d).zip(&ws.g1[..p]) {
-                for (v, c) in v1.iter_mut().zip(col) {
-                    *v -= c * g;
-                }
-            }
         }
+        // v1 = S^-1 (r - h/2 B g1).
+        op.finish(d, &ws.g1[..p], &mut ws.v1);
         let two_h = 2.0 / h;
         for i in 0..d {
             let v1 = ws.v1[i];
@@ -979,14 +925,21 @@ impl Simulator {
 
     /// The earliest coupling leaving its state during the trial step (from the current state
     /// to the trial state), with the step fraction of the crossing and the new state.
-    fn first_crossing(&self, h: f64) -> Option<(usize, f64, State)> {
+    fn first_crossing(&mut self, h: f64) -> Option<(usize, f64, State)> {
         let b = &self.bases[self.current];
         let d = b.dim;
+        let p = self.ws.g1.len();
+        column_dots(
+            &b.measure,
+            d,
+            &self.switching,
+            &self.ws.q1,
+            &mut self.ws.ends,
+        );
         let mut best: Option<(usize, f64, State)> = None;
-        for &ci in &self.switching {
-            let col = &b.measure[ci * d..(ci + 1) * d];
-            let d1 = self.measure_at(b, ci, &self.ws.q1, &self.ws.g1);
-            let state = b.config.states[ci];
+        for (&ci, &elastic) in self.switching.iter().zip(&self.ws.ends) {
+            let d1 = elastic + b.measure_static[ci] + b.resid_input[ci] * self.torque
+                - dot(&b.resid_nl[ci * p..(ci + 1) * p], &self.ws.g1);
             let (lo, hi) = b.bounds[ci];
             let upward = if d1 > hi {
                 true
@@ -996,12 +949,13 @@ impl Simulator {
                 continue;
             };
             let bound = if upward { hi } else { lo };
+            let col = &b.measure[ci * d..(ci + 1) * d];
             let d0 = self.measure_at(b, ci, &self.q, &self.g);
             let r0 = h * dot(col, &self.v[..d]);
             let r1 = h * dot(col, &self.ws.v1[..d]);
             let s = crossing(d0 - bound, r0, d1 - bound, r1);
             if best.is_none_or(|(_, bs, _)| s < bs) {
-                best = Some((ci, s, laws::neighbour(state, upward)));
+                best = Some((ci, s, laws::neighbour(b.config.states[ci], upward)));
             }
         }
         best
@@ -1078,75 +1032,6 @@ impl Simulator {
         self.recompute_acceleration();
         Ok(())
     }
-}
-
-/// Below this, a column `E_j gd_j` of the Newton matrix is left out (taken as the identity's):
-/// the iteration then contracts the error by at most `p` times this per step on top of
-/// Newton's quadratic rate, and it still stops on the same residual test.
-const NEGLIGIBLE_COUPLING: f64 = 1e-6;
-
-/// The Newton direction `delta` of `w + E g(w) = w0` from `ws.res` and `ws.gd`: `(I + E
-/// diag(gd)) delta = -res`, solved on the measures whose column `E_j gd_j` is not negligible
-/// (the saturated drags and frictions have `gd ~ 0`), the others by substitution. E is
-/// positive semi-definite and `gd >= 0`, so the reduced matrix `(E + diag(1/gd)) diag(gd)`
-/// factors stably without pivoting. False when it is singular.
-fn newton_direction(e: &[f64], p: usize, ws: &mut Workspace) -> bool {
-    let mut active = [0usize; 16];
-    let mut na = 0;
-    for c in 0..p {
-        let col = &e[c * p..(c + 1) * p];
-        let size = col.iter().fold(0.0f64, |m, x| m.max(x.abs())) * ws.gd[c];
-        if size > NEGLIGIBLE_COUPLING || size.is_nan() {
-            if na == active.len() {
-                na = usize::MAX;
-                break;
-            }
-            active[na] = c;
-            na += 1;
-        }
-    }
-    if na == usize::MAX {
-        // Many strong couplings: the full matrix.
-        for c in 0..p {
-            for r in 0..p {
-                ws.jac[r + c * p] = e[r + c * p] * ws.gd[c] + f64::from(u8::from(r == c));
-            }
-        }
-        for j in 0..p {
-            ws.delta[j] = -ws.res[j];
-        }
-        return dense::solve_unpivoted(&mut ws.jac, p, &mut ws.delta);
-    }
-    let act = &active[..na];
-    for (ci, &c) in act.iter().enumerate() {
-        for (ri, &r) in act.iter().enumerate() {
-            ws.jac[ri + ci * na] = e[r + c * p] * ws.gd[c] + f64::from(u8::from(r == c));
-        }
-    }
-    for (ri, &r) in act.iter().enumerate() {
-        ws.scratch[ri] = -ws.res[r];
-    }
-    if na > 0 && !dense::solve_unpivoted(&mut ws.jac[..na * na], na, &mut ws.scratch[..na]) {
-        return false;
-    }
-    for j in 0..p {
-        ws.delta[j] = -ws.res[j];
-    }
-    for (ci, &c) in act.iter().enumerate() {
-        ws.delta[c] = ws.scratch[ci];
-    }
-    // Rows outside the active set: delta_r = -res_r - sum_c E_rc gd_c delta_c.
-    for r in 0..p {
-        if act.contains(&r) {
-            continue;
-        }
-        let mut s = ws.delta[r];
-        for &c in act {
-            s -= e[r + c * p] * ws.gd[c] * ws.delta[c];
-        }
-        ws.delta[r] = s;
-    }
-    true
 }
 
 /// Kinetic and strain energy (piecewise characteristics, preloads included) of a state in
