@@ -2,7 +2,8 @@
 //! 1e-4 s, default model, 20 modes), against the same 10 native Simulator steps. Both replay the
 //! same first second of simulated time (a fresh instance every 1000 steps, not timed), so the
 //! operating point does not drift with the number of iterations criterion chooses. A third case
-//! steps one instance at a constant 60 N·m (no crossings).
+//! replays the main job's tip-in, a fourth steps one instance at a constant 60 N·m (no
+//! crossings).
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use driveline::model::Model;
@@ -13,6 +14,8 @@ use std::time::{Duration, Instant};
 
 const RPM: f64 = 2000.0;
 const CYCLE: u64 = 1000;
+/// Communication steps of the replayed tip-in (3 s).
+const TIP_IN_STEPS: u64 = 3000;
 
 /// Engine torque at communication step `k`: 60 N·m mean with a 5 Hz swing of ±20 N·m (the
 /// clutch stays in its main stage; near zero torque it chatters across its preload band).
@@ -63,6 +66,36 @@ fn bench(c: &mut Criterion) {
             elapsed
         })
     });
+    // The main job's scenario (examples/surging_tip_in.toml): 6.2 N·m, raised to 80 N·m
+    // between 0.2 and 0.3 s, surging, then settling; its first 3 s replayed.
+    c.bench_function(
+        "fmi2DoStep 1 ms, tip-in 6.2 -> 80 N·m (10 x 1e-4 s, 20 modes)",
+        |b| {
+            let tip_in = |t: f64| 6.2 + (80.0 - 6.2) * ((t - 0.2) / 0.1).clamp(0.0, 1.0);
+            let fresh = || {
+                let mut f = Fmu2::instantiate(&dir, "Driveline", &guid).unwrap();
+                f.set_real(vr("initial_rpm"), RPM).unwrap();
+                f.set_real(vr("engine_torque"), tip_in(0.0)).unwrap();
+                f.initialize().unwrap();
+                f
+            };
+            b.iter_custom(|iters| {
+                let mut elapsed = Duration::ZERO;
+                let mut fmu = fresh();
+                for k in 0..iters {
+                    if k > 0 && k % TIP_IN_STEPS == 0 {
+                        fmu = fresh();
+                    }
+                    let t = (k % TIP_IN_STEPS) as f64 * 1e-3;
+                    let start = Instant::now();
+                    fmu.set_real(vr("engine_torque"), tip_in(t)).unwrap();
+                    fmu.do_step(t, 1e-3).unwrap();
+                    elapsed += start.elapsed();
+                }
+                elapsed
+            })
+        },
+    );
     // Steady drive for comparison: constant 60 N·m, no rattle (the loose gears rest on their
     // drag flanks), measured on one instance that keeps running.
     c.bench_function(
