@@ -2,8 +2,8 @@
 //! 1e-4 s, default model, 20 modes), against the same 10 native Simulator steps. Both replay the
 //! same first second of simulated time (a fresh instance every 1000 steps, not timed), so the
 //! operating point does not drift with the number of iterations criterion chooses. A third case
-//! replays the main job's tip-in, a fourth steps one instance at a constant 60 N·m (no
-//! crossings).
+//! runs the rattling load on a warm instance, a fourth replays the main job's tip-in, a fifth
+//! steps one instance at a constant 60 N·m (no crossings).
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use driveline::model::Model;
@@ -66,6 +66,25 @@ fn bench(c: &mut Criterion) {
             elapsed
         })
     });
+    // The same rattling load on a warm instance: its first 2 s (the bases of the configurations
+    // it visits built) are not timed, then it keeps running.
+    c.bench_function(
+        "fmi2DoStep 1 ms, rattling, warm instance (10 x 1e-4 s, 20 modes)",
+        |b| {
+            let mut fmu = fresh_fmu();
+            let mut k = 0u64;
+            while k < 2 * CYCLE {
+                fmu.set_real(vr("engine_torque"), torque(k)).unwrap();
+                fmu.do_step(k as f64 * 1e-3, 1e-3).unwrap();
+                k += 1;
+            }
+            b.iter(|| {
+                fmu.set_real(vr("engine_torque"), torque(k)).unwrap();
+                fmu.do_step(k as f64 * 1e-3, 1e-3).unwrap();
+                k += 1;
+            })
+        },
+    );
     // The main job's scenario (examples/surging_tip_in.toml): 6.2 N·m, raised to 80 N·m
     // between 0.2 and 0.3 s, surging, then settling; its first 3 s replayed.
     c.bench_function(

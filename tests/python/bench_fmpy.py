@@ -1,8 +1,10 @@
 """fmpy's per-step cost on the Driveline FMU: time per communication step through fmpy (set the
-torque input, doStep of 1 ms, get 8 outputs) at the operating point of benches/fmu.rs (2000 rpm,
-60 N.m mean with a 5 Hz swing of +-20 N.m, a fresh instance every 1000 steps, not timed).
-fmpy's own overhead is this time minus the FMU's doStep cost that `cargo bench --bench fmu`
-measures. Usage: python bench_fmpy.py [REPEATS]"""
+torque input, doStep of 1 ms, get 8 outputs) at the operating points of benches/fmu.rs, 2000 rpm:
+(1) 60 N.m mean with a 5 Hz swing of +-20 N.m, a fresh instance every 1000 steps (not timed);
+(2) the main job's tip-in, 6.2 N.m raised to 80 N.m between 0.2 and 0.3 s, its first 3 s, a
+fresh instance every 3000 steps. fmpy's own overhead is each time minus the FMU's doStep cost
+of the same case that `cargo bench --bench fmu` measures (two estimates of the same overhead).
+Usage: python bench_fmpy.py [REPEATS]"""
 import math
 import sys
 import time
@@ -13,23 +15,33 @@ from helpers import Fmu2
 CYCLE = 1000
 
 
-def torque(k):
+def rattle(k):
     return 60.0 + 20.0 * math.sin(2.0 * math.pi * 5.0 * (k % CYCLE) * 1e-3)
 
 
+def tip_in(k):
+    return 6.2 + (80.0 - 6.2) * min(1.0, max(0.0, (k * 1e-3 - 0.2) / 0.1))
+
+
+def median_step(torque, steps, repeats):
+    samples = []
+    for rep in range(repeats):
+        inst = Fmu2(str(FMU2))
+        inst.start({"initial_rpm": 2000.0}, torque=torque(0))
+        outs = [v for v in inst.vr if v.endswith(".speed")][:8]
+        vrs = [inst.vr[o] for o in outs]
+        t0 = time.perf_counter()
+        for k in range(steps):
+            inst.set("engine_torque", torque(k))
+            inst.step(k * 1e-3, 1e-3)
+            inst.fmu.getReal(vrs)
+        samples.append((time.perf_counter() - t0) / steps)
+        inst.close()
+    samples.sort()
+    return samples[len(samples) // 2]
+
+
 repeats = int(sys.argv[1]) if len(sys.argv) > 1 else 7
-samples = []
-for rep in range(repeats):
-    inst = Fmu2(str(FMU2))
-    inst.start({"initial_rpm": 2000.0}, torque=torque(0))
-    outs = [v for v in inst.vr if v.endswith(".speed")][:8]
-    vrs = [inst.vr[o] for o in outs]
-    t0 = time.perf_counter()
-    for k in range(CYCLE):
-        inst.set("engine_torque", torque(k))
-        inst.step(k * 1e-3, 1e-3)
-        inst.fmu.getReal(vrs)
-    samples.append((time.perf_counter() - t0) / CYCLE)
-    inst.close()
-samples.sort()
-print(f"fmpy setReal + doStep + getReal(8): median {samples[len(samples) // 2] * 1e6:.1f} us per step")
+for name, torque, steps in [("rattle", rattle, CYCLE), ("tip-in", tip_in, 3000)]:
+    t = median_step(torque, steps, repeats)
+    print(f"fmpy setReal + doStep + getReal(8), {name}: median {t * 1e6:.1f} us per step")
