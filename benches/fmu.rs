@@ -42,29 +42,34 @@ fn bench(c: &mut Criterion) {
     let model = Model::from_path(&model_path).unwrap();
     let table = fmu_build::variable_table(&model);
     let vr = |n: &str| table.by_name(n).unwrap().value_reference;
-    let fresh_fmu = || {
+    // A fresh, initialized instance with the engine torque `torque0` at the start.
+    let fresh_at = |torque0: f64| {
         let mut f = Fmu2::instantiate(&dir, "Driveline", &guid).unwrap();
         f.set_real(vr("initial_rpm"), RPM).unwrap();
-        f.set_real(vr("engine_torque"), torque(0)).unwrap();
+        f.set_real(vr("engine_torque"), torque0).unwrap();
         f.initialize().unwrap();
         f
     };
-    c.bench_function("fmi2DoStep 1 ms (10 x 1e-4 s, 20 modes)", |b| {
-        b.iter_custom(|iters| {
-            let mut elapsed = Duration::ZERO;
-            let mut fmu = fresh_fmu();
-            for k in 0..iters {
-                if k > 0 && k % CYCLE == 0 {
-                    fmu = fresh_fmu();
-                }
-                let t = (k % CYCLE) as f64 * 1e-3;
-                let start = Instant::now();
-                fmu.set_real(vr("engine_torque"), torque(k)).unwrap();
-                fmu.do_step(t, 1e-3).unwrap();
-                elapsed += start.elapsed();
+    let fresh_fmu = || fresh_at(torque(0));
+    // Time of `iters` doSteps replaying the first `cycle` communication steps of the torque law
+    // `law` (of the step index) on fresh instances (instantiation not timed).
+    let replay = |iters: u64, cycle: u64, law: &dyn Fn(u64) -> f64| {
+        let mut elapsed = Duration::ZERO;
+        let mut fmu = fresh_at(law(0));
+        for k in 0..iters {
+            if k > 0 && k % cycle == 0 {
+                fmu = fresh_at(law(0));
             }
-            elapsed
-        })
+            let t = (k % cycle) as f64 * 1e-3;
+            let start = Instant::now();
+            fmu.set_real(vr("engine_torque"), law(k % cycle)).unwrap();
+            fmu.do_step(t, 1e-3).unwrap();
+            elapsed += start.elapsed();
+        }
+        elapsed
+    };
+    c.bench_function("fmi2DoStep 1 ms (10 x 1e-4 s, 20 modes)", |b| {
+        b.iter_custom(|iters| replay(iters, CYCLE, &torque))
     });
     // The same rattling load on a warm instance: its first 2 s (the bases of the configurations
     // it visits built) are not timed, then it keeps running.
@@ -90,29 +95,9 @@ fn bench(c: &mut Criterion) {
     c.bench_function(
         "fmi2DoStep 1 ms, tip-in 6.2 -> 80 N·m (10 x 1e-4 s, 20 modes)",
         |b| {
-            let tip_in = |t: f64| 6.2 + (80.0 - 6.2) * ((t - 0.2) / 0.1).clamp(0.0, 1.0);
-            let fresh = || {
-                let mut f = Fmu2::instantiate(&dir, "Driveline", &guid).unwrap();
-                f.set_real(vr("initial_rpm"), RPM).unwrap();
-                f.set_real(vr("engine_torque"), tip_in(0.0)).unwrap();
-                f.initialize().unwrap();
-                f
-            };
-            b.iter_custom(|iters| {
-                let mut elapsed = Duration::ZERO;
-                let mut fmu = fresh();
-                for k in 0..iters {
-                    if k > 0 && k % TIP_IN_STEPS == 0 {
-                        fmu = fresh();
-                    }
-                    let t = (k % TIP_IN_STEPS) as f64 * 1e-3;
-                    let start = Instant::now();
-                    fmu.set_real(vr("engine_torque"), tip_in(t)).unwrap();
-                    fmu.do_step(t, 1e-3).unwrap();
-                    elapsed += start.elapsed();
-                }
-                elapsed
-            })
+            let tip_in =
+                |k: u64| 6.2 + (80.0 - 6.2) * ((k as f64 * 1e-3 - 0.2) / 0.1).clamp(0.0, 1.0);
+            b.iter_custom(|iters| replay(iters, TIP_IN_STEPS, &tip_in))
         },
     );
     // Steady drive for comparison: constant 60 N·m, no rattle (the loose gears rest on their
