@@ -170,11 +170,18 @@ pub(crate) fn source_vector(asm: &Assembly, source: SmoothSource) -> Vec<f64> {
     v
 }
 
+/// Row count of the matrices applied at every step, padded with zero rows to a multiple of
+/// four: [`matvec`] then works in register blocks only.
+pub(crate) fn padded_rows(rows: usize) -> usize {
+    rows.next_multiple_of(4)
+}
+
 /// The Newmark (average acceleration) operator of one step length `h`, in the velocity form
 /// of the step (`S v1 = M vp + h/2 (f - K (q0 + h/2 v0)) - h/2 B g1`, `S = M + h/2 C +
 /// h^2/4 K`), and `E = h/2 B^T S^-1 B`, the smooth forces' equation in their measures.
 ///
-/// Two forms. Explicit (the nominal step, applied at every step): `S^-1` and `h/2 S^-1 B`.
+/// Two forms. Explicit (the nominal step, applied at every step): `S^-1` with `B^T S^-1` below
+/// it (the linear part of the step and its measures in one product) and `h/2 S^-1 B`.
 /// Factored (the partial steps at crossings, used once): the Cholesky factor `L` of `S` and
 /// `Y = L^-1 B`, so that `E = h/2 Y^T Y`, the linear part of the step is `z = L^-1 r`, its
 /// measures `Y^T z`, and the end velocity `L^-T (z - h/2 Y g1)`: one forward substitution per
@@ -184,7 +191,8 @@ pub(crate) struct Operator {
     pub h: f64,
     /// Cholesky factor of `S` (lower triangle, column-major).
     pub factor: Vec<f64>,
-    /// `S^-1` when [`Operator::explicit`].
+    /// `[S^-1; B^T S^-1]` (`(d + p) x d`, rows padded with zeros to a multiple of four, see
+    /// [`padded_rows`]) when [`Operator::explicit`].
     pub sinv: Vec<f64>,
     /// True for the explicit form.
     pub explicit: bool,
@@ -199,7 +207,7 @@ impl Operator {
         Operator {
             h: f64::NAN,
             factor: vec![0.0; d * d],
-            sinv: vec![0.0; d * d],
+            sinv: vec![0.0; padded_rows(d + p) * d],
             explicit: false,
             columns: vec![0.0; d * p],
             e: vec![0.0; p * p],
@@ -251,35 +259,41 @@ impl Operator {
             }
         }
         if explicit {
-            inverse_from_factor(l, d, &mut self.sinv, scratch);
-            for col in columns.chunks_exact_mut(d) {
+            let inv = &mut scratch[..d * d];
+            inverse_from_factor(l, d, inv, &mut self.sinv[..d * d]);
+            let rows = padded_rows(d + p);
+            for (j, col) in columns.chunks_exact_mut(d).enumerate() {
                 back_substitute(l, d, col);
+                // Row d + j of the stacked matrix: (S^-1 B)^T.
+                for (i, &x) in col.iter().enumerate() {
+                    self.sinv[d + j + i * rows] = x;
+                }
                 col.iter_mut().for_each(|x| *x *= hh);
+            }
+            for (i, src) in inv.chunks_exact(d).enumerate() {
+                self.sinv[i * rows..i * rows + d].copy_from_slice(src);
             }
         }
         self.h = h;
         Ok(())
     }
 
-    /// The linear part of the step from `r`: `S^-1 r` (explicit) or `L^-1 r` (factored).
-    pub(crate) fn linear(&self, d: usize, r: &[f64], out: &mut [f64]) {
+    /// The linear part of the step from `r` and its `p` measures, into `out[..d]` and
+    /// `out[d..d + p]` (`out` holds [`padded_rows`]`(d + p)` values): `S^-1 r` and `B^T S^-1 r` (explicit), `z = L^-1 r` and `Y^T z`
+    /// (factored, the same measures).
+    pub(crate) fn linear(&self, d: usize, p: usize, r: &[f64], out: &mut [f64]) {
         if self.explicit {
-            matvec(&self.sinv, d, d, r, out);
+            matvec(&self.sinv, padded_rows(d + p), d, r, out);
         } else {
-            out[..d].copy_from_slice(&r[..d]);
-            forward_substitute(&self.factor, d, out);
+            let (z, w) = out.split_at_mut(d);
+            z.copy_from_slice(&r[..d]);
+            forward_substitute(&self.factor, d, z);
+            matvec_t(&self.columns, d, p, z, w);
         }
     }
 
-    /// The smooth forces' measures of the linear part `x` of the step (`B^T S^-1 r` both
-    /// ways; `nl` is the basis' `B`).
-    pub(crate) fn measures(&self, nl: &[f64], d: usize, p: usize, x: &[f64], w: &mut [f64]) {
-        let cols = if self.explicit { nl } else { &self.columns };
-        matvec_t(cols, d, p, x, w);
-    }
-
-    /// The end velocity from the linear part `x` (in place) and the smooth forces `g` of the
-    /// step.
+    /// The end velocity from the linear part `x` (`out[..d]` of [`Operator::linear`], in
+    /// place) and the smooth forces `g` of the step.
     pub(crate) fn finish(&self, d: usize, g: &[f64], x: &mut [f64]) {
         let x = &mut x[..d];
         let scale = if self.explicit { 1.0 } else { 0.5 * self.h };
@@ -343,6 +357,30 @@ pub(crate) struct Basis {
     pub highest_hz: f64,
     /// The operator of the nominal step.
     pub op: Operator,
+    /// The measures of the switching couplings as one matrix (`switching x (d + p + 2)`,
+    /// column-major, rows padded to [`padded_rows`], [`Basis::pack_switching`]): times `[q; g; 1; torque]` it gives each
+    /// measure with its static value and residual-flexibility terms.
+    pub switch_rows: Vec<f64>,
+}
+
+impl Basis {
+    /// Fills [`Basis::switch_rows`] for the couplings `switching`.
+    pub(crate) fn pack_switching(&mut self, switching: &[usize]) {
+        let (d, p) = (self.dim, self.smooth.len());
+        let ns = padded_rows(switching.len());
+        let mut rows = vec![0.0; ns * (d + p + 2)];
+        for (k, &ci) in switching.iter().enumerate() {
+            for i in 0..d {
+                rows[k + i * ns] = self.measure[i + ci * d];
+            }
+            for j in 0..p {
+                rows[k + (d + j) * ns] = -self.resid_nl[ci * p + j];
+            }
+            rows[k + (d + p) * ns] = self.measure_static[ci];
+            rows[k + (d + p + 1) * ns] = self.resid_input[ci];
+        }
+        self.switch_rows = rows;
+    }
 }
 
 /// The product of the sparse `n x n` matrix of `triplets` (duplicates summed) with the `n x
@@ -530,6 +568,7 @@ pub(crate) fn build(
                 measure_norm: measure_norm.clone(),
                 highest_hz,
                 op: Operator::with_capacity(d, p),
+                switch_rows: Vec::new(),
             };
             let mut op = Operator::with_capacity(d, p);
             op.fill(&basis, step, true, scratch)?;
@@ -615,6 +654,7 @@ pub(crate) fn build(
                 measure_norm: measure_norm.clone(),
                 highest_hz,
                 op: Operator::with_capacity(d, p),
+                switch_rows: Vec::new(),
             };
             let mut op = Operator::with_capacity(d, p);
             op.fill(&basis, step, true, scratch)?;

@@ -1,34 +1,39 @@
 //! Small dense kernels on column-major `d x d` buffers, for the time loop: they work in place on
 //! preallocated storage, so a time step never allocates.
 
-/// `out = a x` for a column-major `rows x cols` matrix (four columns per pass over `out`).
+/// `out = a x` for a column-major `rows x cols` matrix: blocks of eight (then four) rows
+/// accumulated in registers over all columns (the matrices are small, so loads and loop
+/// overhead, not arithmetic, set the cost).
 #[inline]
 pub(crate) fn matvec(a: &[f64], rows: usize, cols: usize, x: &[f64], out: &mut [f64]) {
-    let out = &mut out[..rows];
-    out.iter_mut().for_each(|o| *o = 0.0);
     let a = &a[..rows * cols];
     let x = &x[..cols];
-    let mut j = 0;
-    while j + 4 <= cols {
-        let (c0, c1, c2, c3) = (
-            &a[j * rows..(j + 1) * rows],
-            &a[(j + 1) * rows..(j + 2) * rows],
-            &a[(j + 2) * rows..(j + 3) * rows],
-            &a[(j + 3) * rows..(j + 4) * rows],
-        );
-        let (x0, x1, x2, x3) = (x[j], x[j + 1], x[j + 2], x[j + 3]);
-        for i in 0..rows {
-            out[i] += (c0[i] * x0 + c1[i] * x1) + (c2[i] * x2 + c3[i] * x3);
-        }
-        j += 4;
+    let out = &mut out[..rows];
+    let mut i = 0;
+    while i + 8 <= rows {
+        out[i..i + 8].copy_from_slice(&row_block::<8>(a, rows, i, x));
+        i += 8;
     }
-    for j in j..cols {
-        let xj = x[j];
-        let col = &a[j * rows..(j + 1) * rows];
-        for (o, &c) in out.iter_mut().zip(col) {
-            *o += c * xj;
+    if i + 4 <= rows {
+        out[i..i + 4].copy_from_slice(&row_block::<4>(a, rows, i, x));
+        i += 4;
+    }
+    for (r, o) in out[i..].iter_mut().enumerate() {
+        *o = row_block::<1>(a, rows, i + r, x)[0];
+    }
+}
+
+/// Rows `i..i + B` of `a x`.
+#[inline(always)]
+fn row_block<const B: usize>(a: &[f64], rows: usize, i: usize, x: &[f64]) -> [f64; B] {
+    let mut acc = [0.0f64; B];
+    for (col, &xj) in a.chunks_exact(rows).zip(x) {
+        let c: &[f64; B] = col[i..i + B].try_into().expect("a block of rows");
+        for k in 0..B {
+            acc[k] += c[k] * xj;
         }
     }
+    acc
 }
 
 /// `out = a^T x` for a column-major `rows x cols` matrix.
@@ -36,30 +41,6 @@ pub(crate) fn matvec(a: &[f64], rows: usize, cols: usize, x: &[f64], out: &mut [
 pub(crate) fn matvec_t(a: &[f64], rows: usize, cols: usize, x: &[f64], out: &mut [f64]) {
     for (j, o) in out[..cols].iter_mut().enumerate() {
         *o = dot(&a[j * rows..(j + 1) * rows], &x[..rows]);
-    }
-}
-
-/// `out[k] = a[:, columns[k]] . x` for the column-major `rows x _` matrix `a`, four columns
-/// per pass over `x`.
-#[inline]
-pub(crate) fn column_dots(a: &[f64], rows: usize, columns: &[usize], x: &[f64], out: &mut [f64]) {
-    let x = &x[..rows];
-    let col = |c: usize| &a[c * rows..(c + 1) * rows];
-    let mut quads = columns.chunks_exact(4);
-    let mut outs = out.chunks_exact_mut(4);
-    for (q, o) in (&mut quads).zip(&mut outs) {
-        let (c0, c1, c2, c3) = (col(q[0]), col(q[1]), col(q[2]), col(q[3]));
-        let mut s = [0.0f64; 4];
-        for i in 0..rows {
-            s[0] += c0[i] * x[i];
-            s[1] += c1[i] * x[i];
-            s[2] += c2[i] * x[i];
-            s[3] += c3[i] * x[i];
-        }
-        o.copy_from_slice(&s);
-    }
-    for (&c, o) in quads.remainder().iter().zip(outs.into_remainder()) {
-        *o = dot(col(c), x);
     }
 }
 

@@ -34,7 +34,7 @@ use crate::assembly::{Assembly, AssemblyError, LawSpec};
 use crate::laws::{self, Configuration, State};
 use crate::model::Model;
 use basis::{Basis, Operator, Retained, SmoothSource};
-use dense::{column_dots, dot, matvec, matvec_t};
+use dense::{dot, matvec, matvec_t};
 use std::collections::HashMap;
 
 /// Which integrator to use.
@@ -198,6 +198,8 @@ struct Workspace {
     a1: Vec<f64>,
     g1: Vec<f64>,
     vp: Vec<f64>,
+    /// The linear part of the trial step and its smooth-force measures ([`Operator::linear`]).
+    lin: Vec<f64>,
     r: Vec<f64>,
     y: Vec<f64>,
     t: Vec<f64>,
@@ -207,8 +209,10 @@ struct Workspace {
     w0: Vec<f64>,
     gd: Vec<f64>,
     scratch: Vec<f64>,
-    /// Elastic part of the switching couplings' measures at the end of the trial step.
+    /// The switching couplings' measures at the end of the trial step, and the vector
+    /// `[q1; g1; 1; torque]` that gives them ([`Basis::switch_rows`]).
     ends: Vec<f64>,
+    packed: Vec<f64>,
     energy1: EnergyBalance,
 }
 
@@ -291,6 +295,7 @@ impl Simulator {
             a1: v(n),
             g1: v(p),
             vp: v(n),
+            lin: v(basis::padded_rows(n + p)),
             r: v(n),
             y: v(n),
             t: v(n),
@@ -300,7 +305,8 @@ impl Simulator {
             w0: v(p),
             gd: v(p),
             scratch: v(n * n),
-            ends: v(switching.len()),
+            ends: v(basis::padded_rows(switching.len())),
+            packed: v(n + p + 2),
             energy1: EnergyBalance::default(),
         };
         Ok(Simulator {
@@ -698,6 +704,8 @@ impl Simulator {
                 0.1 / worst
             ));
         }
+        let mut b = b;
+        b.pack_switching(&self.switching);
         self.bases.push(b);
         let i = self.bases.len() - 1;
         self.lookup.insert(cfg.clone(), i);
@@ -845,11 +853,12 @@ impl Simulator {
         let (q0, v0, a0) = (&self.q[..d], &self.v[..d], &self.a[..d]);
         // r = M vp + h/2 (f - K (q0 + h/2 v0)).
         if b.diagonal_stiffness && b.mass.is_none() {
+            let (load, input, stiffness) = (&b.load[..d], &b.input[..d], &b.stiffness[..d]);
+            let (vp, r) = (&mut ws.vp[..d], &mut ws.r[..d]);
             for i in 0..d {
-                let vp = v0[i] + hh * a0[i];
-                ws.vp[i] = vp;
-                ws.r[i] = vp
-                    + hh * (b.load[i] + b.input[i] * tau - b.stiffness[i] * (q0[i] + hh * v0[i]));
+                vp[i] = v0[i] + hh * a0[i];
+                r[i] =
+                    vp[i] + hh * (load[i] + input[i] * tau - stiffness[i] * (q0[i] + hh * v0[i]));
             }
         } else {
             for i in 0..d {
@@ -866,11 +875,11 @@ impl Simulator {
             }
         }
         // The linear part of the step (smooth forces of the step excluded).
-        op.linear(d, &ws.r, &mut ws.v1);
+        op.linear(d, p, &ws.r, &mut ws.lin);
         ws.g1.copy_from_slice(&self.g);
         // Smooth forces: solve w + E g(w) = w0 by Newton on the p measures.
         if p > 0 {
-            op.measures(&b.nl, d, p, &ws.v1, &mut ws.w0);
+            ws.w0[..p].copy_from_slice(&ws.lin[d..d + p]);
             let equation = measures::Equation {
                 e: &op.e[..p * p],
                 laws: &b.smooth,
@@ -889,12 +898,14 @@ impl Simulator {
             }
         }
         // v1 = S^-1 (r - h/2 B g1).
+        ws.v1[..d].copy_from_slice(&ws.lin[..d]);
         op.finish(d, &ws.g1[..p], &mut ws.v1);
         let two_h = 2.0 / h;
+        let (v1, vp) = (&ws.v1[..d], &ws.vp[..d]);
+        let (a1, q1) = (&mut ws.a1[..d], &mut ws.q1[..d]);
         for i in 0..d {
-            let v1 = ws.v1[i];
-            ws.a1[i] = two_h * (v1 - ws.vp[i]);
-            ws.q1[i] = q0[i] + hh * (v0[i] + v1);
+            a1[i] = two_h * (v1[i] - vp[i]);
+            q1[i] = q0[i] + hh * (v0[i] + v1[i]);
         }
         ws.energy1 = self.energy;
         if self.track_energy {
@@ -929,17 +940,15 @@ impl Simulator {
         let b = &self.bases[self.current];
         let d = b.dim;
         let p = self.ws.g1.len();
-        column_dots(
-            &b.measure,
-            d,
-            &self.switching,
-            &self.ws.q1,
-            &mut self.ws.ends,
-        );
+        let x = &mut self.ws.packed[..d + p + 2];
+        x[..d].copy_from_slice(&self.ws.q1[..d]);
+        x[d..d + p].copy_from_slice(&self.ws.g1);
+        x[d + p] = 1.0;
+        x[d + p + 1] = self.torque;
+        let rows = basis::padded_rows(self.switching.len());
+        matvec(&b.switch_rows, rows, d + p + 2, x, &mut self.ws.ends);
         let mut best: Option<(usize, f64, State)> = None;
-        for (&ci, &elastic) in self.switching.iter().zip(&self.ws.ends) {
-            let d1 = elastic + b.measure_static[ci] + b.resid_input[ci] * self.torque
-                - dot(&b.resid_nl[ci * p..(ci + 1) * p], &self.ws.g1);
+        for (&ci, &d1) in self.switching.iter().zip(&self.ws.ends) {
             let (lo, hi) = b.bounds[ci];
             let upward = if d1 > hi {
                 true
