@@ -47,7 +47,7 @@ pub(crate) enum Smooth {
 
 impl Smooth {
     /// Force and its derivative with respect to the measure rate.
-    #[inline]
+    #[inline(always)]
     pub(crate) fn eval(&self, w: f64) -> (f64, f64) {
         match *self {
             Smooth::Friction { amplitude, sigma }
@@ -78,7 +78,7 @@ impl Smooth {
 /// `atan(x)` to about one ulp (Cephes `atan`: reduction to |x| <= 0.66 and a (4, 5) rational
 /// minimax approximation), inlined into the Newton iteration of a step; `f64::atan` of the
 /// system libm is a call costing several times more.
-#[inline]
+#[inline(always)]
 pub(crate) fn atan(x: f64) -> f64 {
     const P: [f64; 5] = [
         -8.750_608_600_031_904e-1,
@@ -279,8 +279,9 @@ impl Operator {
     }
 
     /// The linear part of the step from `r` and its `p` measures, into `out[..d]` and
-    /// `out[d..d + p]` (`out` holds [`padded_rows`]`(d + p)` values): `S^-1 r` and `B^T S^-1 r` (explicit), `z = L^-1 r` and `Y^T z`
-    /// (factored, the same measures).
+    /// `out[d..d + p]` (`out` holds [`padded_rows`]`(d + p)` values): `S^-1 r` and
+    /// `B^T S^-1 r` (explicit), `z = L^-1 r` and `Y^T z` (factored, the same measures).
+    #[inline(always)]
     pub(crate) fn linear(&self, d: usize, p: usize, r: &[f64], out: &mut [f64]) {
         if self.explicit {
             matvec(&self.sinv, padded_rows(d + p), d, r, out);
@@ -294,6 +295,7 @@ impl Operator {
 
     /// The end velocity from the linear part `x` (`out[..d]` of [`Operator::linear`], in
     /// place) and the smooth forces `g` of the step.
+    #[inline(always)]
     pub(crate) fn finish(&self, d: usize, g: &[f64], x: &mut [f64]) {
         let x = &mut x[..d];
         let scale = if self.explicit { 1.0 } else { 0.5 * self.h };
@@ -358,8 +360,9 @@ pub(crate) struct Basis {
     /// The operator of the nominal step.
     pub op: Operator,
     /// The measures of the switching couplings as one matrix (`switching x (d + p + 2)`,
-    /// column-major, rows padded to [`padded_rows`], [`Basis::pack_switching`]): times `[q; g; 1; torque]` it gives each
-    /// measure with its static value and residual-flexibility terms.
+    /// column-major, rows padded to [`padded_rows`], [`Basis::pack_switching`]): times
+    /// `[q; g; 1; torque]` it gives each measure with its static value and
+    /// residual-flexibility terms.
     pub switch_rows: Vec<f64>,
 }
 

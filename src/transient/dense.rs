@@ -4,7 +4,7 @@
 /// `out = a x` for a column-major `rows x cols` matrix: blocks of eight (then four) rows
 /// accumulated in registers over all columns (the matrices are small, so loads and loop
 /// overhead, not arithmetic, set the cost).
-#[inline]
+#[inline(always)]
 pub(crate) fn matvec(a: &[f64], rows: usize, cols: usize, x: &[f64], out: &mut [f64]) {
     let a = &a[..rows * cols];
     let x = &x[..cols];
@@ -45,7 +45,7 @@ pub(crate) fn matvec_t(a: &[f64], rows: usize, cols: usize, x: &[f64], out: &mut
 }
 
 /// Dot product (four partial sums, so that it vectorizes).
-#[inline]
+#[inline(always)]
 pub(crate) fn dot(a: &[f64], b: &[f64]) -> f64 {
     let n = a.len().min(b.len());
     let (a, b) = (&a[..n], &b[..n]);

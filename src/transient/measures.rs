@@ -1,10 +1,11 @@
 //! The smooth forces' equation of one step, `w + E g(w) = w0`, solved by Newton in the space
 //! of the `p` measures (a handful: clutch frictions, constant drags, road loads).
 //!
-//! The solver runs at every step, usually with two evaluations of the forces: its cost is
-//! loop overhead, not arithmetic. It is therefore written for a size known at compile time
-//! (`P` = `p` up to 8, the next power of two above that, padded with zero forces), so that the
-//! small loops unroll and the matrices live on the stack.
+//! The solver runs at every step, with one evaluation of the forces in steady drive and two
+//! or three around crossings: its cost is loop overhead and the latency of its divisions, not
+//! arithmetic. It is therefore written for a size known at compile time (`P` = `p` up to 8,
+//! inlined into the step; the next power of two above that, padded with zero forces, out of
+//! line), so that the small loops unroll and the matrices live on the stack.
 
 use super::basis::Smooth;
 
@@ -39,6 +40,7 @@ pub(crate) struct Unknowns<'a> {
 
 /// Solves the equation to `1e-13` of the rates' scale (accepting `1e-9` when Newton stalls
 /// at rounding level); false when it does not get there.
+#[inline(always)]
 pub(crate) fn solve(eq: &Equation, x: Unknowns) -> bool {
     match eq.laws.len() {
         0 => true,
@@ -50,13 +52,21 @@ pub(crate) fn solve(eq: &Equation, x: Unknowns) -> bool {
         6 => fixed::<6>(eq, x),
         7 => fixed::<7>(eq, x),
         8 => fixed::<8>(eq, x),
-        9..=16 => fixed::<16>(eq, x),
-        17..=32 => fixed::<32>(eq, x),
-        _ => fixed::<MAX_SMOOTH>(eq, x),
+        9..=16 => padded::<16>(eq, x),
+        17..=32 => padded::<32>(eq, x),
+        _ => padded::<MAX_SMOOTH>(eq, x),
     }
 }
 
+/// The padded sizes, kept out of line (their arrays would enlarge the stack frame of every
+/// step).
+#[inline(never)]
+fn padded<const P: usize>(eq: &Equation, x: Unknowns) -> bool {
+    fixed::<P>(eq, x)
+}
+
 /// The solver for `p <= P` measures (rows and columns beyond `p` are zero forces).
+#[inline(always)]
 fn fixed<const P: usize>(eq: &Equation, x: Unknowns) -> bool {
     let p = eq.laws.len();
     debug_assert!(p <= P);

@@ -817,6 +817,7 @@ impl Simulator {
     }
 
     /// Makes the trial state of the last [`Simulator::advance`] the current one.
+    #[inline(always)]
     fn commit(&mut self) {
         let ws = &mut self.ws;
         if !ws.w.is_empty() {
@@ -838,6 +839,7 @@ impl Simulator {
     /// `S v1 = M vp + h/2 (f - K (q0 + h/2 v0)) - h/2 B g1`, then `a1 = 2/h (v1 - vp)` and
     /// `q1 = q0 + h/2 (v0 + v1)` (algebraically the acceleration form `S a1 = f - C vp - K qp -
     /// B g1`, with one matrix-vector product fewer in modal coordinates).
+    #[inline(always)]
     fn advance(&mut self, h: f64, nominal: bool) -> Result<(), TransientError> {
         if !nominal {
             let b = &self.bases[self.current];
@@ -936,6 +938,7 @@ impl Simulator {
 
     /// The earliest coupling leaving its state during the trial step (from the current state
     /// to the trial state), with the step fraction of the crossing and the new state.
+    #[inline(always)]
     fn first_crossing(&mut self, h: f64) -> Option<(usize, f64, State)> {
         let b = &self.bases[self.current];
         let d = b.dim;
