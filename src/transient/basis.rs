@@ -9,8 +9,8 @@
 //! `K`, `C + M Phi diag(2 zeta w) Phi^T M` (all elastic modes) and the offsets as a force.
 
 use super::dense::{
-    back_substitute, cholesky_in_place, dot, forward_substitute, inverse_from_factor, matvec,
-    matvec_t, spd_inverse,
+    back_substitute, cholesky_in_place, dot, forward_substitute, forward_substitute_rows,
+    inverse_from_factor, matvec, matvec_t, spd_inverse,
 };
 use super::{SolverKind, TransientError};
 use crate::assembly::{Assembly, LawSpec};
@@ -170,6 +170,45 @@ pub(crate) fn source_vector(asm: &Assembly, source: SmoothSource) -> Vec<f64> {
     v
 }
 
+/// `Y = L^-1 B` (column-major into `columns`) and `E = hh Y^T Y` (into `e`) for `P` smooth
+/// forces, the right-hand sides eliminated together as the rows of `rows` (a crossing's
+/// partial step does this for its operator, so it is worth the fixed size).
+fn forces_through_factor<const P: usize>(
+    l: &[f64],
+    d: usize,
+    nl: &[f64],
+    hh: f64,
+    rows: &mut [f64],
+    columns: &mut [f64],
+    e: &mut [f64],
+) {
+    let (y, _) = rows[..d * P].as_chunks_mut::<P>();
+    for (i, row) in y.iter_mut().enumerate() {
+        for (k, v) in row.iter_mut().enumerate() {
+            *v = nl[i + k * d];
+        }
+    }
+    forward_substitute_rows::<P>(l, d, y);
+    let mut gram = [[0.0; P]; P];
+    for row in y.iter() {
+        for (g, &ri) in gram.iter_mut().zip(row) {
+            for (gij, &rj) in g.iter_mut().zip(row) {
+                *gij += ri * rj;
+            }
+        }
+    }
+    for (i, g) in gram.iter().enumerate() {
+        for (j, &gij) in g.iter().enumerate() {
+            e[i + j * P] = hh * gij;
+        }
+    }
+    for (i, row) in y.iter().enumerate() {
+        for (k, &v) in row.iter().enumerate() {
+            columns[i + k * d] = v;
+        }
+    }
+}
+
 /// Row count of the matrices applied at every step, padded with zero rows to a multiple of
 /// four: [`matvec`] then works in register blocks only.
 pub(crate) fn padded_rows(rows: usize) -> usize {
@@ -198,6 +237,8 @@ pub(crate) struct Operator {
     pub explicit: bool,
     /// `h/2 S^-1 B` (explicit) or `L^-1 B` (factored), `d x p`.
     pub columns: Vec<f64>,
+    /// Workspace of [`Operator::fill`]: `L^-1 B` by rows.
+    rows: Vec<f64>,
     pub e: Vec<f64>,
 }
 
@@ -210,6 +251,7 @@ impl Operator {
             sinv: vec![0.0; padded_rows(d + p) * d],
             explicit: false,
             columns: vec![0.0; d * p],
+            rows: vec![0.0; d * p],
             e: vec![0.0; p * p],
         }
     }
@@ -247,15 +289,31 @@ impl Operator {
         let l = &self.factor[..d * d];
         self.explicit = explicit;
         let columns = &mut self.columns[..d * p];
-        columns.copy_from_slice(&basis.nl[..d * p]);
-        for col in columns.chunks_exact_mut(d) {
-            forward_substitute(l, d, col);
-        }
-        // E = h/2 B^T S^-1 B = h/2 Y^T Y.
-        for j in 0..p {
-            for i in 0..p {
-                self.e[i + j * p] =
-                    hh * dot(&columns[i * d..(i + 1) * d], &columns[j * d..(j + 1) * d]);
+        let e = &mut self.e[..p * p];
+        let nl = &basis.nl[..d * p];
+        let rows = &mut self.rows[..d * p];
+        // Y = L^-1 B and E = h/2 B^T S^-1 B = h/2 Y^T Y.
+        match p {
+            0 => {}
+            1 => forces_through_factor::<1>(l, d, nl, hh, rows, columns, e),
+            2 => forces_through_factor::<2>(l, d, nl, hh, rows, columns, e),
+            3 => forces_through_factor::<3>(l, d, nl, hh, rows, columns, e),
+            4 => forces_through_factor::<4>(l, d, nl, hh, rows, columns, e),
+            5 => forces_through_factor::<5>(l, d, nl, hh, rows, columns, e),
+            6 => forces_through_factor::<6>(l, d, nl, hh, rows, columns, e),
+            7 => forces_through_factor::<7>(l, d, nl, hh, rows, columns, e),
+            8 => forces_through_factor::<8>(l, d, nl, hh, rows, columns, e),
+            _ => {
+                columns.copy_from_slice(nl);
+                for col in columns.chunks_exact_mut(d) {
+                    forward_substitute(l, d, col);
+                }
+                for j in 0..p {
+                    for i in 0..p {
+                        e[i + j * p] =
+                            hh * dot(&columns[i * d..(i + 1) * d], &columns[j * d..(j + 1) * d]);
+                    }
+                }
             }
         }
         if explicit {

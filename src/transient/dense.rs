@@ -121,6 +121,35 @@ pub(crate) fn forward_substitute(l: &[f64], d: usize, x: &mut [f64]) {
     }
 }
 
+/// Solves `L Y = B` in place for `P` right-hand sides stored as rows (`y[i]` holds row `i`
+/// of `B` on entry): the same column-oriented elimination as [`forward_substitute`], two
+/// columns of `L` per pass, with the `P` right-hand sides updated together (same numbers).
+pub(crate) fn forward_substitute_rows<const P: usize>(l: &[f64], d: usize, y: &mut [[f64; P]]) {
+    let y = &mut y[..d];
+    let mut j = 0;
+    while j + 2 <= d {
+        let (c0, c1) = (&l[j * d..(j + 1) * d], &l[(j + 1) * d..(j + 2) * d]);
+        let (head, tail) = y.split_at_mut(j + 2);
+        let y0 = head[j].map(|v| v / c0[j]);
+        let mut y1 = head[j + 1];
+        for k in 0..P {
+            y1[k] = (y1[k] - c0[j + 1] * y0[k]) / c1[j + 1];
+        }
+        head[j] = y0;
+        head[j + 1] = y1;
+        for ((yi, &u), &v) in tail.iter_mut().zip(&c0[j + 2..]).zip(&c1[j + 2..]) {
+            for k in 0..P {
+                yi[k] -= u * y0[k] + v * y1[k];
+            }
+        }
+        j += 2;
+    }
+    if j < d {
+        let c = l[j + j * d];
+        y[j] = y[j].map(|v| v / c);
+    }
+}
+
 /// Solves `L^T x = y` in place (`x` holds `y` on entry): row `i` of `L^T` is column `i` of `L`.
 pub(crate) fn back_substitute(l: &[f64], d: usize, x: &mut [f64]) {
     let x = &mut x[..d];
