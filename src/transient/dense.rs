@@ -1,7 +1,7 @@
 //! Small dense kernels on column-major `d x d` buffers, for the time loop: they work in place on
 //! preallocated storage, so a time step never allocates.
 
-/// `out = a x` for a column-major `rows x cols` matrix: blocks of eight (then four) rows
+/// `out = a x` for a column-major `rows x cols` matrix: blocks of 16 (then 8, 4) rows
 /// accumulated in registers over all columns (the matrices are small, so loads and loop
 /// overhead, not arithmetic, set the cost).
 #[inline(always)]
@@ -10,7 +10,11 @@ pub(crate) fn matvec(a: &[f64], rows: usize, cols: usize, x: &[f64], out: &mut [
     let x = &x[..cols];
     let out = &mut out[..rows];
     let mut i = 0;
-    while i + 8 <= rows {
+    while i + 16 <= rows {
+        out[i..i + 16].copy_from_slice(&row_block::<16>(a, rows, i, x));
+        i += 16;
+    }
+    if i + 8 <= rows {
         out[i..i + 8].copy_from_slice(&row_block::<8>(a, rows, i, x));
         i += 8;
     }

@@ -206,7 +206,6 @@ struct Workspace {
     x: Vec<f64>,
     xd: Vec<f64>,
     w: Vec<f64>,
-    w0: Vec<f64>,
     gd: Vec<f64>,
     scratch: Vec<f64>,
     /// The switching couplings' measures at the end of the trial step, and the vector
@@ -302,7 +301,6 @@ impl Simulator {
             x: v(n),
             xd: v(n),
             w: v(p),
-            w0: v(p),
             gd: v(p),
             scratch: v(n * n),
             ends: v(basis::padded_rows(switching.len())),
@@ -881,11 +879,10 @@ impl Simulator {
         ws.g1.copy_from_slice(&self.g);
         // Smooth forces: solve w + E g(w) = w0 by Newton on the p measures.
         if p > 0 {
-            ws.w0[..p].copy_from_slice(&ws.lin[d..d + p]);
             let equation = measures::Equation {
                 e: &op.e[..p * p],
                 laws: &b.smooth,
-                w0: &ws.w0[..p],
+                w0: &ws.lin[d..d + p],
             };
             let unknowns = measures::Unknowns {
                 predictor: &self.predictor,
