@@ -9,9 +9,10 @@
 //! `K`, `C + M Phi diag(2 zeta w) Phi^T M` (all elastic modes) and the offsets as a force.
 
 use super::dense::{
-    back_substitute, cholesky_in_place, dot, forward_substitute, forward_substitute_rows,
+    back_substitute, cholesky_in_place, forward_substitute, forward_substitute_rows,
     inverse_from_factor, matvec, matvec_t, spd_inverse,
 };
+use super::measures::{MAX_SMOOTH, fixed_size};
 use super::{SolverKind, TransientError};
 use crate::assembly::{Assembly, LawSpec};
 use crate::laws::{Configuration, LinearSystem, State, dense};
@@ -170,12 +171,15 @@ pub(crate) fn source_vector(asm: &Assembly, source: SmoothSource) -> Vec<f64> {
     v
 }
 
-/// `Y = L^-1 B` (column-major into `columns`) and `E = hh Y^T Y` (into `e`) for `P` smooth
-/// forces, the right-hand sides eliminated together as the rows of `rows` (a crossing's
-/// partial step does this for its operator, so it is worth the fixed size).
+/// `Y = L^-1 B` (column-major into `columns`) and `E = hh Y^T Y` (into `e`) for the `p <= P`
+/// smooth forces, the right-hand sides eliminated together as the rows of `rows` (`d x P`,
+/// columns beyond `p` zero; a crossing's partial step does this for its operator, so it is
+/// worth the fixed size, [`super::measures::fixed_size`]).
+#[allow(clippy::too_many_arguments)]
 fn forces_through_factor<const P: usize>(
     l: &[f64],
     d: usize,
+    p: usize,
     nl: &[f64],
     hh: f64,
     rows: &mut [f64],
@@ -185,7 +189,7 @@ fn forces_through_factor<const P: usize>(
     let (y, _) = rows[..d * P].as_chunks_mut::<P>();
     for (i, row) in y.iter_mut().enumerate() {
         for (k, v) in row.iter_mut().enumerate() {
-            *v = nl[i + k * d];
+            *v = if k < p { nl[i + k * d] } else { 0.0 };
         }
     }
     forward_substitute_rows::<P>(l, d, y);
@@ -197,13 +201,13 @@ fn forces_through_factor<const P: usize>(
             }
         }
     }
-    for (i, g) in gram.iter().enumerate() {
-        for (j, &gij) in g.iter().enumerate() {
-            e[i + j * P] = hh * gij;
+    for (i, g) in gram.iter().enumerate().take(p) {
+        for (j, &gij) in g.iter().enumerate().take(p) {
+            e[i + j * p] = hh * gij;
         }
     }
     for (i, row) in y.iter().enumerate() {
-        for (k, &v) in row.iter().enumerate() {
+        for (k, &v) in row.iter().enumerate().take(p) {
             columns[i + k * d] = v;
         }
     }
@@ -237,7 +241,7 @@ pub(crate) struct Operator {
     pub explicit: bool,
     /// `h/2 S^-1 B` (explicit) or `L^-1 B` (factored), `d x p`.
     pub columns: Vec<f64>,
-    /// Workspace of [`Operator::fill`]: `L^-1 B` by rows.
+    /// Workspace of [`Operator::fill`]: `L^-1 B` by rows, `d x fixed_size(p)`.
     rows: Vec<f64>,
     pub e: Vec<f64>,
 }
@@ -251,7 +255,7 @@ impl Operator {
             sinv: vec![0.0; padded_rows(d + p) * d],
             explicit: false,
             columns: vec![0.0; d * p],
-            rows: vec![0.0; d * p],
+            rows: vec![0.0; d * fixed_size(p)],
             e: vec![0.0; p * p],
         }
     }
@@ -291,32 +295,25 @@ impl Operator {
         let columns = &mut self.columns[..d * p];
         let e = &mut self.e[..p * p];
         let nl = &basis.nl[..d * p];
-        let rows = &mut self.rows[..d * p];
+        let rows = &mut self.rows[..];
         // Y = L^-1 B and E = h/2 B^T S^-1 B = h/2 Y^T Y.
-        match p {
+        match fixed_size(p) {
             0 => {}
-            1 => forces_through_factor::<1>(l, d, nl, hh, rows, columns, e),
-            2 => forces_through_factor::<2>(l, d, nl, hh, rows, columns, e),
-            3 => forces_through_factor::<3>(l, d, nl, hh, rows, columns, e),
-            4 => forces_through_factor::<4>(l, d, nl, hh, rows, columns, e),
-            5 => forces_through_factor::<5>(l, d, nl, hh, rows, columns, e),
-            6 => forces_through_factor::<6>(l, d, nl, hh, rows, columns, e),
-            7 => forces_through_factor::<7>(l, d, nl, hh, rows, columns, e),
-            8 => forces_through_factor::<8>(l, d, nl, hh, rows, columns, e),
-            _ => {
-                columns.copy_from_slice(nl);
-                for col in columns.chunks_exact_mut(d) {
-                    forward_substitute(l, d, col);
-                }
-                for j in 0..p {
-                    for i in 0..p {
-                        e[i + j * p] =
-                            hh * dot(&columns[i * d..(i + 1) * d], &columns[j * d..(j + 1) * d]);
-                    }
-                }
-            }
+            1 => forces_through_factor::<1>(l, d, p, nl, hh, rows, columns, e),
+            2 => forces_through_factor::<2>(l, d, p, nl, hh, rows, columns, e),
+            3 => forces_through_factor::<3>(l, d, p, nl, hh, rows, columns, e),
+            4 => forces_through_factor::<4>(l, d, p, nl, hh, rows, columns, e),
+            5 => forces_through_factor::<5>(l, d, p, nl, hh, rows, columns, e),
+            6 => forces_through_factor::<6>(l, d, p, nl, hh, rows, columns, e),
+            7 => forces_through_factor::<7>(l, d, p, nl, hh, rows, columns, e),
+            8 => forces_through_factor::<8>(l, d, p, nl, hh, rows, columns, e),
+            16 => forces_through_factor::<16>(l, d, p, nl, hh, rows, columns, e),
+            32 => forces_through_factor::<32>(l, d, p, nl, hh, rows, columns, e),
+            _ => forces_through_factor::<MAX_SMOOTH>(l, d, p, nl, hh, rows, columns, e),
         }
         if explicit {
+            // S^-1 into the scratch (the stacked matrix's storage is the work space meanwhile),
+            // then both blocks of the stacked matrix.
             let inv = &mut scratch[..d * d];
             inverse_from_factor(l, d, inv, &mut self.sinv[..d * d]);
             let rows = padded_rows(d + p);

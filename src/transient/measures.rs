@@ -12,6 +12,17 @@ use super::basis::Smooth;
 /// Largest number of smooth forces a step can carry.
 pub(crate) const MAX_SMOOTH: usize = 64;
 
+/// The compile-time size that serves `p` smooth forces: `p` itself up to 8, then the next
+/// power of two (padded with zero forces), at most [`MAX_SMOOTH`].
+pub(crate) fn fixed_size(p: usize) -> usize {
+    match p {
+        0..=8 => p,
+        9..=16 => 16,
+        17..=32 => 32,
+        _ => MAX_SMOOTH,
+    }
+}
+
 /// A force that is zero at every rate: the padding of the fixed-size solver.
 const ZERO: Smooth = Smooth::Drag {
     amplitude: 0.0,
@@ -42,7 +53,7 @@ pub(crate) struct Unknowns<'a> {
 /// at rounding level); false when it does not get there.
 #[inline(always)]
 pub(crate) fn solve(eq: &Equation, x: Unknowns) -> bool {
-    match eq.laws.len() {
+    match fixed_size(eq.laws.len()) {
         0 => true,
         1 => fixed::<1>(eq, x),
         2 => fixed::<2>(eq, x),
@@ -52,8 +63,8 @@ pub(crate) fn solve(eq: &Equation, x: Unknowns) -> bool {
         6 => fixed::<6>(eq, x),
         7 => fixed::<7>(eq, x),
         8 => fixed::<8>(eq, x),
-        9..=16 => padded::<16>(eq, x),
-        17..=32 => padded::<32>(eq, x),
+        16 => padded::<16>(eq, x),
+        32 => padded::<32>(eq, x),
         _ => padded::<MAX_SMOOTH>(eq, x),
     }
 }
