@@ -105,29 +105,14 @@ pub(crate) fn cholesky_in_place(a: &mut [f64], d: usize) -> Result<(), usize> {
 }
 
 /// Solves `L y = b` in place (`x` holds `b` on entry) with the factor of
-/// [`cholesky_in_place`]: column-oriented, two columns per pass.
+/// [`cholesky_in_place`]: [`forward_substitute_rows`] with one right-hand side.
 pub(crate) fn forward_substitute(l: &[f64], d: usize, x: &mut [f64]) {
-    let x = &mut x[..d];
-    let mut j = 0;
-    while j + 2 <= d {
-        let (c0, c1) = (&l[j * d..(j + 1) * d], &l[(j + 1) * d..(j + 2) * d]);
-        let x0 = x[j] / c0[j];
-        let x1 = (x[j + 1] - c0[j + 1] * x0) / c1[j + 1];
-        x[j] = x0;
-        x[j + 1] = x1;
-        for ((xr, u), v) in x[j + 2..].iter_mut().zip(&c0[j + 2..]).zip(&c1[j + 2..]) {
-            *xr -= u * x0 + v * x1;
-        }
-        j += 2;
-    }
-    if j < d {
-        x[j] /= l[j + j * d];
-    }
+    forward_substitute_rows::<1>(l, d, x[..d].as_chunks_mut::<1>().0);
 }
 
 /// Solves `L Y = B` in place for `P` right-hand sides stored as rows (`y[i]` holds row `i`
-/// of `B` on entry): the same column-oriented elimination as [`forward_substitute`], two
-/// columns of `L` per pass, with the `P` right-hand sides updated together (same numbers).
+/// of `B` on entry): column-oriented elimination, two columns of `L` per pass, the `P`
+/// right-hand sides updated together (each gets the numbers it would get alone).
 pub(crate) fn forward_substitute_rows<const P: usize>(l: &[f64], d: usize, y: &mut [[f64; P]]) {
     let y = &mut y[..d];
     let mut j = 0;
@@ -167,19 +152,11 @@ pub(crate) fn back_substitute(l: &[f64], d: usize, x: &mut [f64]) {
 pub(crate) fn inverse_from_factor(l: &[f64], d: usize, inv: &mut [f64], work: &mut [f64]) {
     let x = &mut work[..d * d];
     let inv = &mut inv[..d * d];
-    // X = L^-1 (lower triangular), column c by forward substitution on the columns of L.
+    // X = L^-1 (lower triangular), column by column.
     x.iter_mut().for_each(|v| *v = 0.0);
-    for c in 0..d {
-        let xc = &mut x[c * d..(c + 1) * d];
+    for (c, xc) in x.chunks_exact_mut(d).enumerate() {
         xc[c] = 1.0;
-        for i in c..d {
-            let col = &l[i * d..(i + 1) * d];
-            let xi = xc[i] / col[i];
-            xc[i] = xi;
-            for (xr, v) in xc[i + 1..].iter_mut().zip(&col[i + 1..]) {
-                *xr -= v * xi;
-            }
-        }
+        forward_substitute(l, d, xc);
     }
     // a^-1 = X^T X: entry (i, j), i >= j, is the dot of columns i and j of X over rows >= i.
     for j in 0..d {
