@@ -188,6 +188,25 @@ pub struct Simulator {
     /// forces' slopes there, `[w; g']` (the Newton predictor of the next step, also across a
     /// switch of basis: the measures are physical); empty after initialization.
     predictor: Vec<f64>,
+    /// The widest instruction set of this processor (detected once, in [`Simulator::new`]).
+    arch: pulp::Arch,
+}
+
+/// One [`Simulator::step`] for [`pulp::Arch::dispatch`]: the step's kernels, all inlined into
+/// it, are compiled for AVX2 where the processor has it (the same numbers: no contraction into
+/// fused multiply-adds, the same order of operations).
+struct Step<'a> {
+    simulator: &'a mut Simulator,
+    engine_torque: f64,
+}
+
+impl pulp::WithSimd for Step<'_> {
+    type Output = Result<(), TransientError>;
+
+    #[inline(always)]
+    fn with_simd<S: pulp::Simd>(self, _: S) -> Self::Output {
+        self.simulator.step_in_place(self.engine_torque)
+    }
 }
 
 #[derive(Debug, Clone)]
@@ -331,6 +350,7 @@ impl Simulator {
             track_energy: false,
             energy: EnergyBalance::default(),
             predictor: Vec::new(),
+            arch: pulp::Arch::new(),
         })
     }
 
@@ -393,6 +413,16 @@ impl Simulator {
     /// Advances one internal step of `options.step` with the engine torque held at
     /// `engine_torque` over the step.
     pub fn step(&mut self, engine_torque: f64) -> Result<(), TransientError> {
+        self.arch.dispatch(Step {
+            simulator: self,
+            engine_torque,
+        })
+    }
+
+    /// [`Simulator::step`], inlined into [`Step::with_simd`] (compiled for each instruction
+    /// set that [`pulp::Arch`] dispatches to).
+    #[inline(always)]
+    fn step_in_place(&mut self, engine_torque: f64) -> Result<(), TransientError> {
         if !self.initialized {
             return Err(TransientError::NotInitialized);
         }
@@ -1137,6 +1167,36 @@ fn crossing(f0: f64, r0: f64, f1: f64, r1: f64) -> f64 {
 
 #[cfg(test)]
 mod tests {
+    use super::{Simulator, SolverOptions};
+    use crate::model::Model;
+
+    /// The step dispatched to the processor's widest instruction set gives the numbers of the
+    /// baseline (SSE2) build, bit for bit: rattling gear meshes (crossings, new bases) and the
+    /// smooth forces of the default model, 0.3 s.
+    #[test]
+    fn dispatched_step_equals_the_baseline_bit_for_bit() {
+        let model = Model::default_model();
+        let run = |arch: pulp::Arch| {
+            let mut s = Simulator::new(&model, SolverOptions::default()).unwrap();
+            s.arch = arch;
+            s.initialize(2000.0, 60.0).unwrap();
+            for k in 0..3000 {
+                let t = k as f64 * 1e-4;
+                s.step(60.0 + 20.0 * (2.0 * std::f64::consts::PI * 5.0 * t).sin())
+                    .unwrap();
+            }
+            assert!(s.switches() > 50, "the load makes the gears rattle");
+            (s.snapshot(), s.switches())
+        };
+        let (baseline, switches) = run(pulp::Arch::Scalar);
+        let (dispatched, dispatched_switches) = run(pulp::Arch::new());
+        assert_eq!(switches, dispatched_switches);
+        let bits = |x: &[f64]| x.iter().map(|v| v.to_bits()).collect::<Vec<_>>();
+        assert_eq!(bits(&baseline.q), bits(&dispatched.q));
+        assert_eq!(bits(&baseline.v), bits(&dispatched.v));
+        assert_eq!(bits(&baseline.g), bits(&dispatched.g));
+    }
+
     #[test]
     fn hermite_crossing_of_a_cubic_is_exact() {
         // f(s) = s^3 - 0.125: root 0.5; f(0) = -0.125, f'(0) = 0, f(1) = 0.875, f'(1) = 3.
