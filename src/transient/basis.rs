@@ -74,6 +74,43 @@ impl Smooth {
             }
         }
     }
+
+    /// A bound on `|g''|` over the rates between `a` and `b`: with it, the force at `w + dw`
+    /// differs from its linearization at `w` by at most `bound dw² / 2` (Taylor's remainder; the
+    /// aerodynamic term's `g''` jumps at rest but is bounded, and `g'` is Lipschitz with it).
+    #[inline(always)]
+    pub(crate) fn curvature_bound(&self, a: f64, b: f64) -> f64 {
+        let (lo, hi) = if a.signum() == b.signum() {
+            (a.abs().min(b.abs()), a.abs().max(b.abs()))
+        } else {
+            (0.0, a.abs().max(b.abs()))
+        };
+        match *self {
+            Smooth::Friction { amplitude, sigma }
+            | Smooth::Drag {
+                amplitude,
+                smoothing: sigma,
+            } => (amplitude * sigma * sigma).abs() * atan_curvature_bound(sigma * lo, sigma * hi),
+            Smooth::Road {
+                rolling,
+                aero,
+                smoothing,
+            } => {
+                (rolling * std::f64::consts::FRAC_2_PI * smoothing * smoothing).abs()
+                    * atan_curvature_bound(smoothing * lo, smoothing * hi)
+                    + 2.0 * aero.abs()
+            }
+        }
+    }
+}
+
+/// The largest `|d²/dz² atan(z)| = 2|z| / (1 + z²)²` for `|z|` in `[lo, hi]` (`0 <= lo <= hi`):
+/// the function rises to its maximum `3 sqrt(3) / 8` at `|z| = 1/sqrt(3)` and falls after it.
+#[inline(always)]
+fn atan_curvature_bound(lo: f64, hi: f64) -> f64 {
+    let z = (1.0 / 3.0f64.sqrt()).clamp(lo, hi);
+    let u = 1.0 + z * z;
+    2.0 * z / (u * u)
 }
 
 /// `atan(x)` to about one ulp (Cephes `atan`: reduction to |x| <= 0.66 and a (4, 5) rational
@@ -818,5 +855,62 @@ mod tests {
         assert_eq!(super::atan(0.0), 0.0);
         assert_eq!(super::atan(f64::INFINITY), std::f64::consts::FRAC_PI_2);
         assert!(super::atan(f64::NAN).is_nan());
+    }
+
+    /// The curvature bound of each law against the largest `|g''|` sampled on the interval
+    /// (central differences of the slopes): never below it, and within 1 % of it (the road
+    /// law: up to its aerodynamic part's share).
+    #[test]
+    fn curvature_bound_covers_the_sampled_curvature() {
+        let laws = [
+            super::Smooth::Friction {
+                amplitude: 12.0 / std::f64::consts::PI,
+                sigma: 100.0,
+            },
+            super::Smooth::Drag {
+                amplitude: -0.03,
+                smoothing: 20.0,
+            },
+            super::Smooth::Road {
+                rolling: 150.0,
+                aero: 0.35,
+                smoothing: 5.0,
+            },
+        ];
+        let intervals = [
+            (-0.05, 0.05),
+            (0.001, 0.004),
+            (0.02, 0.5),
+            (-3.0, -0.3),
+            (-0.2, 1.0),
+            (0.4, 0.3),
+        ];
+        for law in &laws {
+            for &(a, b) in &intervals {
+                let bound = law.curvature_bound(a, b);
+                let (lo, hi) = (a.min(b), a.max(b));
+                let mut sampled = 0.0f64;
+                for k in 0..=20_000 {
+                    let w = lo + (hi - lo) * k as f64 / 20_000.0;
+                    let dw = 1e-7 * (1.0 + w.abs());
+                    let curvature = (law.eval(w + dw).1 - law.eval(w - dw).1) / (2.0 * dw);
+                    sampled = sampled.max(curvature.abs());
+                }
+                assert!(
+                    sampled <= bound * (1.0 + 1e-6) + 1e-9,
+                    "{law:?} on [{a}, {b}]: sampled {sampled} > bound {bound}"
+                );
+                // The road law's two terms may curve opposite ways: its bound adds their
+                // magnitudes, so it may exceed the sampled curvature by twice the aero part's.
+                let slack = match law {
+                    super::Smooth::Road { aero, .. } => 4.0 * aero,
+                    _ => 0.0,
+                };
+                assert!(
+                    bound <= 1.01 * sampled + slack + 1e-9,
+                    "{law:?} on [{a}, {b}]: bound {bound} far above {sampled}"
+                );
+            }
+        }
     }
 }

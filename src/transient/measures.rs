@@ -125,6 +125,19 @@ fn fixed<const P: usize>(eq: &Equation, x: Unknowns) -> bool {
         let Some(delta) = direction(&e, &gd, &res) else {
             break;
         };
+        if let Some(bound) = linearization_bound(&e, &laws, &w, &delta) {
+            if bound <= 1e-13 * scale {
+                // The Newton step solves the equation with the forces linearized at w; their
+                // remainder at w + delta leaves a residual of at most `bound`: accept it with
+                // the linearized forces (the slopes stay those at w).
+                for j in 0..P {
+                    w[j] += delta[j];
+                    g[j] += gd[j] * delta[j];
+                }
+                converged = true;
+                break;
+            }
+        }
         // Halve the step until the residual decreases (at most 30 times).
         let mut lambda = 1.0;
         for trial in 0.. {
@@ -145,6 +158,28 @@ fn fixed<const P: usize>(eq: &Equation, x: Unknowns) -> bool {
     x.g[..p].copy_from_slice(&g[..p]);
     x.gd[..p].copy_from_slice(&gd[..p]);
     converged || norm <= 1e-9 * scale
+}
+
+/// A bound on the residual `w + delta - w0 + E g(w + delta)` when `delta` solves the equation
+/// with the forces linearized at `w`: row `i` is at most `sum_j |E_ij| M_j delta_j² / 2` with
+/// `M_j` the bound on force `j`'s curvature between `w_j` and `w_j + delta_j`. None when it is
+/// not finite.
+#[inline(always)]
+fn linearization_bound<const P: usize>(
+    e: &[[f64; P]; P],
+    laws: &[Smooth; P],
+    w: &[f64; P],
+    delta: &[f64; P],
+) -> Option<f64> {
+    let mut rows = [0.0; P];
+    for (j, col) in e.iter().enumerate() {
+        let remainder = 0.5 * laws[j].curvature_bound(w[j], w[j] + delta[j]) * delta[j] * delta[j];
+        for (r, ec) in rows.iter_mut().zip(col) {
+            *r += ec.abs() * remainder;
+        }
+    }
+    let bound = rows.iter().fold(0.0f64, |m, &r| m.max(r));
+    bound.is_finite().then_some(bound)
 }
 
 /// Forces and slopes at `w` into `g`, `gd`; the residual `w - w0 + E g` into `res`; returns
@@ -185,12 +220,14 @@ fn direction<const P: usize>(e: &[[f64; P]; P], gd: &[f64; P], res: &[f64; P]) -
         a[c][c] += 1.0;
     }
     let mut b = res.map(|r| -r);
+    let mut inverse_pivots = [0.0; P];
     for k in 0..P {
         let pivot = a[k][k];
         if !(pivot > 0.0 && pivot.is_finite()) {
             return None;
         }
         let inv = 1.0 / pivot;
+        inverse_pivots[k] = inv;
         for r in k + 1..P {
             a[k][r] *= inv;
         }
@@ -206,7 +243,7 @@ fn direction<const P: usize>(e: &[[f64; P]; P], gd: &[f64; P], res: &[f64; P]) -
         }
     }
     for k in (0..P).rev() {
-        let x = b[k] / a[k][k];
+        let x = b[k] * inverse_pivots[k];
         b[k] = x;
         for r in 0..k {
             b[r] -= a[k][r] * x;
@@ -274,7 +311,11 @@ mod tests {
                 "{j}: {} vs {lo}",
                 w[j]
             );
-            assert!((g[j] - laws[j].eval(w[j]).0).abs() == 0.0);
+            // The returned force is the law's at w, or its linearization accepted by the
+            // remainder bound: the equation holds with the exact force to the tolerance.
+            let exact = w[j] + e[j * 4] * laws[j].eval(w[j]).0 - w0[j];
+            assert!(exact.abs() <= 1e-13 * 25.0, "{j}: residual {exact}");
+            assert!((w[j] + e[j * 4] * g[j] - w0[j]).abs() <= 1e-13 * 25.0);
         }
         let (wp, gp) = run(true);
         for j in 0..3 {
