@@ -125,18 +125,16 @@ fn fixed<const P: usize>(eq: &Equation, x: Unknowns) -> bool {
         let Some(delta) = direction(&e, &gd, &res) else {
             break;
         };
-        if let Some(bound) = linearization_bound(&e, &laws, &w, &delta) {
-            if bound <= 1e-13 * scale {
-                // The Newton step solves the equation with the forces linearized at w; their
-                // remainder at w + delta leaves a residual of at most `bound`: accept it with
-                // the linearized forces (the slopes stay those at w).
-                for j in 0..P {
-                    w[j] += delta[j];
-                    g[j] += gd[j] * delta[j];
-                }
-                converged = true;
-                break;
+        if linearization_bound(&e, &laws, &w, &delta).is_some_and(|b| b <= 1e-13 * scale) {
+            // The Newton step solves the equation with the forces linearized at w; their
+            // remainder at w + delta leaves a residual of at most the bound: accept it with
+            // the linearized forces (the slopes stay those at w).
+            for j in 0..P {
+                w[j] += delta[j];
+                g[j] += gd[j] * delta[j];
             }
+            converged = true;
+            break;
         }
         // Halve the step until the residual decreases (at most 30 times).
         let mut lambda = 1.0;
