@@ -571,9 +571,9 @@ pub(crate) fn build(
             let mphi = sparse_times(&asm.mass_reduced, n, d, |r, j| phi[r + j * n]);
             let cphi = sparse_times(&system.damping, n, d, |r, j| phi[r + j * n]);
             let project = |v: &[f64]| -> Vec<f64> {
-                (0..d)
-                    .map(|j| (0..n).map(|i| phi[i + j * n] * v[i]).sum())
-                    .collect()
+                let mut out = vec![0.0; d];
+                matvec_t(&phi, n, d, v, &mut out);
+                out
             };
             let omega: Vec<f64> = keep.iter().map(|&j| omega_all[j]).collect();
             let stiffness: Vec<f64> = keep.iter().map(|&j| all.eigenvalues[j]).collect();
