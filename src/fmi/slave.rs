@@ -274,6 +274,17 @@ pub struct Slave {
     /// Parameters changed since the engine was built.
     dirty: bool,
     initialized: bool,
+    /// Value reference of the internal step (read at every doStep).
+    step_vr: usize,
+}
+
+/// The value reference of a solver parameter (every table has them).
+fn parameter_vr(table: &VariableTable, p: &Param) -> usize {
+    table
+        .variables
+        .iter()
+        .position(|v| v.binding == Binding::Param(p.clone()))
+        .expect("solver parameters are in every table")
 }
 
 impl Slave {
@@ -285,6 +296,7 @@ impl Slave {
             .iter()
             .map(|v| v.start.unwrap_or(0.0))
             .collect();
+        let step_vr = parameter_vr(&table, &Param::Step);
         Slave {
             model,
             table,
@@ -294,6 +306,7 @@ impl Slave {
             engine: None,
             dirty: true,
             initialized: false,
+            step_vr,
         }
     }
 
@@ -325,17 +338,11 @@ impl Slave {
     }
 
     fn param_value(&self, p: &Param) -> f64 {
-        let vr = self
-            .table
-            .variables
-            .iter()
-            .position(|v| v.binding == Binding::Param(p.clone()))
-            .expect("solver parameters are in every table");
-        self.values[vr]
+        self.values[parameter_vr(&self.table, p)]
     }
 
     fn step(&self) -> f64 {
-        self.param_value(&Param::Step)
+        self.values[self.step_vr]
     }
 
     fn options(&self) -> SolverOptions {
