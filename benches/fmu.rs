@@ -42,11 +42,13 @@ fn bench(c: &mut Criterion) {
     let model = Model::from_path(&model_path).unwrap();
     let table = fmu_build::variable_table(&model);
     let vr = |n: &str| table.by_name(n).unwrap().value_reference;
+    // Looked up once: the timed loops measure the FMU, not the table's name search.
+    let engine_torque = vr("engine_torque");
     // A fresh, initialized instance with the engine torque `torque0` at the start.
     let fresh_at = |torque0: f64| {
         let mut f = Fmu2::instantiate(&dir, "Driveline", &guid).unwrap();
         f.set_real(vr("initial_rpm"), RPM).unwrap();
-        f.set_real(vr("engine_torque"), torque0).unwrap();
+        f.set_real(engine_torque, torque0).unwrap();
         f.initialize().unwrap();
         f
     };
@@ -62,7 +64,7 @@ fn bench(c: &mut Criterion) {
             }
             let t = (k % cycle) as f64 * 1e-3;
             let start = Instant::now();
-            fmu.set_real(vr("engine_torque"), law(k % cycle)).unwrap();
+            fmu.set_real(engine_torque, law(k % cycle)).unwrap();
             fmu.do_step(t, 1e-3).unwrap();
             elapsed += start.elapsed();
         }
@@ -79,12 +81,12 @@ fn bench(c: &mut Criterion) {
             let mut fmu = fresh_fmu();
             let mut k = 0u64;
             while k < 2 * CYCLE {
-                fmu.set_real(vr("engine_torque"), torque(k)).unwrap();
+                fmu.set_real(engine_torque, torque(k)).unwrap();
                 fmu.do_step(k as f64 * 1e-3, 1e-3).unwrap();
                 k += 1;
             }
             b.iter(|| {
-                fmu.set_real(vr("engine_torque"), torque(k)).unwrap();
+                fmu.set_real(engine_torque, torque(k)).unwrap();
                 fmu.do_step(k as f64 * 1e-3, 1e-3).unwrap();
                 k += 1;
             })
@@ -106,7 +108,7 @@ fn bench(c: &mut Criterion) {
         "fmi2DoStep 1 ms, steady 60 N·m (10 x 1e-4 s, 20 modes)",
         |b| {
             let mut fmu = fresh_fmu();
-            fmu.set_real(vr("engine_torque"), 60.0).unwrap();
+            fmu.set_real(engine_torque, 60.0).unwrap();
             let mut k = 0u64;
             b.iter(|| {
                 fmu.do_step(k as f64 * 1e-3, 1e-3).unwrap();
