@@ -222,8 +222,11 @@ struct Workspace {
     r: Vec<f64>,
     y: Vec<f64>,
     t: Vec<f64>,
+    /// Full coordinates of the state before a switch and of its projection.
     x: Vec<f64>,
     xd: Vec<f64>,
+    x_projected: Vec<f64>,
+    xd_projected: Vec<f64>,
     w: Vec<f64>,
     gd: Vec<f64>,
     scratch: Vec<f64>,
@@ -319,6 +322,8 @@ impl Simulator {
             t: v(n),
             x: v(n),
             xd: v(n),
+            x_projected: v(n),
+            xd_projected: v(n),
             w: v(p),
             gd: v(p),
             scratch: v(n * n),
@@ -1015,22 +1020,24 @@ impl Simulator {
             SolverKind::PseudoModal => {
                 let mut x = std::mem::take(&mut self.ws.x);
                 let mut xd = std::mem::take(&mut self.ws.xd);
+                let mut x1 = std::mem::take(&mut self.ws.x_projected);
+                let mut xd1 = std::mem::take(&mut self.ws.xd_projected);
                 self.to_full(&self.q, &mut x, true);
                 self.to_full(&self.v, &mut xd, false);
                 let (before, rate_before) = self.measure(coupling);
-                let (kinetic, strain) = mechanical_energy(&self.assembly, &x[..n], &xd[..n]);
-                let reference = kinetic + strain;
                 self.enter(&key)?;
                 self.set_full_state(&x[..n], &xd[..n]);
-                // Energy of the plain M-orthogonal projection (in the linear pieces of the new
-                // configuration it does not exceed the reference: the retained modes are M-
-                // and K-orthogonal, the dropped ones only carry energy away).
-                self.to_full(&self.q, &mut x, true);
-                self.to_full(&self.v, &mut xd, false);
-                let (kinetic, strain) = mechanical_energy(&self.assembly, &x[..n], &xd[..n]);
-                let projected = kinetic + strain;
+                // Energy the plain M-orthogonal projection leaves out (in the linear pieces of
+                // the new configuration it is not negative: the retained modes are M- and
+                // K-orthogonal, the dropped ones only carry energy away).
+                self.to_full(&self.q, &mut x1, true);
+                self.to_full(&self.v, &mut xd1, false);
+                let projection_loss =
+                    projection_loss(&self.assembly, (&x[..n], &xd[..n]), (&x1[..n], &xd1[..n]));
                 self.ws.x = x;
                 self.ws.xd = xd;
+                self.ws.x_projected = x1;
+                self.ws.xd_projected = xd1;
                 // A truncated basis does not represent the old state exactly: restore the
                 // switching measure and its rate by the smallest change of the coordinates,
                 // so that the crossing just located is not undone by the projection (zero
@@ -1058,7 +1065,7 @@ impl Simulator {
                         slope += self.v[i] * dv + k * self.q[i] * dq;
                         curv += 0.5 * (dv * dv + k * dq * dq);
                     }
-                    let room = reference.max(projected) - projected;
+                    let room = projection_loss.max(0.0);
                     let scale = energy_limited_step(slope, curv, room);
                     for i in 0..d {
                         self.q[i] += scale * fq * col[i];
@@ -1089,6 +1096,28 @@ fn mechanical_energy(asm: &Assembly, x: &[f64], xd: &[f64]) -> (f64, f64) {
         })
         .sum();
     (kinetic, strain)
+}
+
+/// Kinetic plus strain energy of the state `before` (full coordinates and speeds) less that
+/// of its projection `after` onto a basis, computed without the cancellation of the two
+/// totals (the vehicle's kinetic energy is ten decades above what a switch moves): the kinetic
+/// part is that of the difference (the projection is M-orthogonal: Pythagoras), the strain
+/// part the sum of each coupling's change.
+fn projection_loss(asm: &Assembly, before: (&[f64], &[f64]), after: (&[f64], &[f64])) -> f64 {
+    let ((x0, xd0), (x1, xd1)) = (before, after);
+    let mut kinetic = 0.0;
+    for &(i, j, m) in &asm.mass_reduced {
+        kinetic += 0.5 * (xd0[i] - xd1[i]) * m * (xd0[j] - xd1[j]);
+    }
+    let strain: f64 = asm
+        .couplings
+        .iter()
+        .map(|c| {
+            let deflection = |x: &[f64]| -> f64 { c.reduced.iter().map(|&(r, a)| a * x[r]).sum() };
+            laws::potential(&c.law, deflection(x0)) - laws::potential(&c.law, deflection(x1))
+        })
+        .sum();
+    kinetic + strain
 }
 
 /// The largest `l` in [0, 1] with `slope l + curv l^2 <= room` (`curv >= 0`, `room >= 0`).
@@ -1195,6 +1224,60 @@ mod tests {
         assert_eq!(bits(&baseline.q), bits(&dispatched.q));
         assert_eq!(bits(&baseline.v), bits(&dispatched.v));
         assert_eq!(bits(&baseline.g), bits(&dispatched.g));
+    }
+
+    /// The energy a switch's projection leaves out, by [`super::projection_loss`], against the
+    /// difference of the two states' totals, for every neighbouring configuration of a driving
+    /// state (its sign is not fixed here: the state is not in the neighbour's linear pieces).
+    /// At 20 rpm the totals are small and the two agree to 1e-9; at 2000 rpm the vehicle's
+    /// kinetic energy (some 4e4 J) leaves the totals' difference only its rounding, to which the
+    /// two still agree.
+    #[test]
+    fn projection_loss_is_the_difference_of_the_totals() {
+        let model = Model::default_model();
+        for (rpm, torque) in [(20.0, 5.0), (2000.0, 60.0)] {
+            let mut s = Simulator::new(&model, SolverOptions::default()).unwrap();
+            s.initialize(rpm, torque).unwrap();
+            for _ in 0..200 {
+                s.step(torque).unwrap();
+            }
+            let n = s.assembly.reduced_dim;
+            let (mut x, mut xd) = (vec![0.0; n], vec![0.0; n]);
+            s.to_full(&s.q, &mut x, true);
+            s.to_full(&s.v, &mut xd, false);
+            let (k0, s0) = super::mechanical_energy(&s.assembly, &x, &xd);
+            // Each total sums some 30 terms of up to its own size, twice: 64 ulps of it.
+            let rounding = 64.0 * f64::EPSILON * (k0 + s0);
+            let mut checked = 0;
+            for ci in s.switching.clone() {
+                let c = s.assembly.couplings[ci].clone();
+                let start = s.bases[s.current].config.clone();
+                for upward in [false, true] {
+                    let mut key = start.clone();
+                    key.states[ci] = crate::laws::neighbour(start.states[ci], upward);
+                    if key == start || !super::state_fits(&c.law, key.states[ci]) {
+                        continue;
+                    }
+                    s.enter(&key).unwrap();
+                    s.set_full_state(&x, &xd);
+                    let (mut x1, mut xd1) = (vec![0.0; n], vec![0.0; n]);
+                    s.to_full(&s.q, &mut x1, true);
+                    s.to_full(&s.v, &mut xd1, false);
+                    let (k1, s1) = super::mechanical_energy(&s.assembly, &x1, &xd1);
+                    let loss = super::projection_loss(&s.assembly, (&x, &xd), (&x1, &xd1));
+                    let totals = (k0 + s0) - (k1 + s1);
+                    assert!(
+                        (loss - totals).abs() <= 1e-9 * loss.abs() + rounding,
+                        "{rpm} rpm, coupling {ci}: loss {loss} vs totals {totals} (of {})",
+                        k0 + s0
+                    );
+                    s.enter(&start).unwrap();
+                    s.set_full_state(&x, &xd);
+                    checked += 1;
+                }
+            }
+            assert!(checked >= 5, "{checked} neighbouring configurations");
+        }
     }
 
     #[test]
