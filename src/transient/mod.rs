@@ -168,7 +168,9 @@ pub struct Simulator {
     sources: Vec<(SmoothSource, Vec<f64>)>,
     switching: Vec<usize>,
     bases: Vec<Basis>,
-    lookup: HashMap<Configuration, usize>,
+    /// Basis index by configuration (foldhash: a switch looks its configuration up, and the
+    /// standard SipHash of a dozen coupling states cost more than the lookup's other work).
+    lookup: HashMap<Configuration, usize, foldhash::fast::FixedState>,
     key: Configuration,
     current: usize,
     initialized: bool,
@@ -338,7 +340,7 @@ impl Simulator {
             sources,
             switching,
             bases: Vec::new(),
-            lookup: HashMap::new(),
+            lookup: HashMap::default(),
             key,
             current: 0,
             initialized: false,
