@@ -1,9 +1,10 @@
 //! The smooth forces' equation of one step, `w + E g(w) = w0`, solved by Newton in the space
 //! of the `p` measures (a handful: clutch frictions, constant drags, road loads).
 //!
-//! The solver runs at every step, with one evaluation of the forces in steady drive and two
-//! or three around crossings: its cost is loop overhead and the latency of its divisions, not
-//! arithmetic. It is therefore written for a size known at compile time (`P` = `p` up to 8,
+//! The solver runs at every step, with one evaluation of the forces in steady drive and in a
+//! decaying surge (a last Newton step is accepted without evaluating again when the forces'
+//! curvature bounds keep its residual within the tolerance), two or three around crossings:
+//! its cost is loop overhead and the latency of its divisions, not arithmetic. It is therefore written for a size known at compile time (`P` = `p` up to 8,
 //! inlined into the step; the next power of two above that, padded with zero forces, out of
 //! line), so that the small loops unroll and the matrices live on the stack.
 
@@ -50,7 +51,9 @@ pub(crate) struct Unknowns<'a> {
 }
 
 /// Solves the equation to `1e-13` of the rates' scale (accepting `1e-9` when Newton stalls
-/// at rounding level); false when it does not get there.
+/// at rounding level); false when it does not get there. The returned forces are the laws'
+/// at the returned rates, or their linearization when the last step was accepted by its
+/// remainder bound (the equation holds with the exact laws to the tolerance).
 #[inline(always)]
 pub(crate) fn solve(eq: &Equation, x: Unknowns) -> bool {
     match fixed_size(eq.laws.len()) {
