@@ -188,8 +188,10 @@ pub struct Simulator {
     energy: EnergyBalance,
     /// The rates of the smooth forces' measures that the last step solved for, and the
     /// forces' slopes there, `[w; g']` (the Newton predictor of the next step, also across a
-    /// switch of basis: the measures are physical); empty after initialization.
+    /// switch of basis: the measures are physical); `2 p` values, in use once `predicting`.
     predictor: Vec<f64>,
+    /// Whether `predictor` holds a step's solution (not after initialization).
+    predicting: bool,
     /// The widest instruction set of this processor (detected once, in [`Simulator::new`]).
     arch: pulp::Arch,
 }
@@ -229,8 +231,9 @@ struct Workspace {
     xd: Vec<f64>,
     x_projected: Vec<f64>,
     xd_projected: Vec<f64>,
-    w: Vec<f64>,
-    gd: Vec<f64>,
+    /// The smooth forces' measures and slopes the last trial step solved for, `[w; g']`
+    /// (swapped into the predictor when the step is committed).
+    solution: Vec<f64>,
     scratch: Vec<f64>,
     /// The switching couplings' measures at the end of the trial step, and the vector
     /// `[q1; g1; 1; torque]` that gives them ([`Basis::switch_rows`]).
@@ -326,8 +329,7 @@ impl Simulator {
             xd: v(n),
             x_projected: v(n),
             xd_projected: v(n),
-            w: v(p),
-            gd: v(p),
+            solution: v(2 * p),
             scratch: v(n * n),
             ends: v(basis::padded_rows(switching.len())),
             packed: v(n + p + 2),
@@ -356,7 +358,8 @@ impl Simulator {
             warnings: Vec::new(),
             track_energy: false,
             energy: EnergyBalance::default(),
-            predictor: Vec::new(),
+            predictor: v(2 * p),
+            predicting: false,
             arch: pulp::Arch::new(),
         })
     }
@@ -408,7 +411,7 @@ impl Simulator {
         self.steps = 0;
         self.switches = 0;
         self.torque = engine_torque;
-        self.predictor.clear();
+        self.predicting = false;
         self.enter(&init.configuration)?;
         self.set_full_state(&init.angles, &init.speeds);
         self.recompute_acceleration();
@@ -609,7 +612,11 @@ impl Simulator {
             v: self.v[..d].to_vec(),
             a: self.a[..d].to_vec(),
             g: self.g.clone(),
-            predictor: self.predictor.clone(),
+            predictor: if self.predicting {
+                self.predictor.clone()
+            } else {
+                Vec::new()
+            },
             energy: [
                 self.energy.engine_work,
                 self.energy.viscous,
@@ -661,7 +668,10 @@ impl Simulator {
                 "the Newton predictor does not fit the model".into(),
             ));
         }
-        self.predictor.clone_from(&s.predictor);
+        self.predicting = !s.predictor.is_empty();
+        if self.predicting {
+            self.predictor.copy_from_slice(&s.predictor);
+        }
         self.q[..d].copy_from_slice(&s.q);
         self.v[..d].copy_from_slice(&s.v);
         self.a[..d].copy_from_slice(&s.a);
@@ -804,15 +814,13 @@ impl Simulator {
         }
     }
 
-    /// Smooth forces at the current velocities, into `self.g` (derivatives into `ws.gd`).
+    /// Smooth forces at the current velocities, into `self.g`.
     fn smooth_forces(&mut self) {
         let b = &self.bases[self.current];
         let d = b.dim;
         for (j, law) in b.smooth.iter().enumerate() {
             let w = dot(&b.nl[j * d..(j + 1) * d], &self.v[..d]);
-            let (g, gd) = law.eval(w);
-            self.g[j] = g;
-            self.ws.gd[j] = gd;
+            self.g[j] = law.eval(w).0;
         }
     }
 
@@ -855,10 +863,9 @@ impl Simulator {
     #[inline(always)]
     fn commit(&mut self) {
         let ws = &mut self.ws;
-        if !ws.w.is_empty() {
-            self.predictor.clear();
-            self.predictor.extend_from_slice(&ws.w);
-            self.predictor.extend_from_slice(&ws.gd);
+        if !ws.solution.is_empty() {
+            std::mem::swap(&mut self.predictor, &mut ws.solution);
+            self.predicting = true;
         }
         std::mem::swap(&mut self.q, &mut ws.q1);
         std::mem::swap(&mut self.v, &mut ws.v1);
@@ -921,11 +928,16 @@ impl Simulator {
                 laws: &b.smooth,
                 w0: &ws.lin[d..d + p],
             };
+            let (w, gd) = ws.solution.split_at_mut(p);
             let unknowns = measures::Unknowns {
-                predictor: &self.predictor,
-                w: &mut ws.w,
+                predictor: if self.predicting {
+                    &self.predictor
+                } else {
+                    &[]
+                },
+                w,
                 g: &mut ws.g1,
-                gd: &mut ws.gd,
+                gd,
             };
             if !measures::solve(&equation, unknowns) {
                 return Err(TransientError::NoConvergence {
