@@ -30,7 +30,7 @@ pub use scenario::{
 
 pub use state::SimulatorState;
 
-use crate::assembly::{Assembly, AssemblyError, LawSpec};
+use crate::assembly::{Assembly, AssemblyError, Coupling, LawSpec};
 use crate::laws::{self, Configuration, State};
 use crate::model::Model;
 use basis::{Basis, Operator, Retained, SmoothSource};
@@ -1101,15 +1101,14 @@ fn mechanical_energy(asm: &Assembly, x: &[f64], xd: &[f64]) -> (f64, f64) {
     for &(i, j, m) in &asm.mass_reduced {
         kinetic += 0.5 * xd[i] * m * xd[j];
     }
-    let strain = asm
-        .couplings
-        .iter()
-        .map(|c| {
-            let d: f64 = c.reduced.iter().map(|&(r, a)| a * x[r]).sum();
-            laws::potential(&c.law, d)
-        })
-        .sum();
+    let strain = asm.couplings.iter().map(|c| coupling_potential(c, x)).sum();
     (kinetic, strain)
+}
+
+/// Strain energy of one coupling at the full reduced coordinates `x`.
+fn coupling_potential(c: &Coupling, x: &[f64]) -> f64 {
+    let deflection: f64 = c.reduced.iter().map(|&(r, a)| a * x[r]).sum();
+    laws::potential(&c.law, deflection)
 }
 
 /// Kinetic plus strain energy of the state `before` (full coordinates and speeds) less that
@@ -1126,10 +1125,7 @@ fn projection_loss(asm: &Assembly, before: (&[f64], &[f64]), after: (&[f64], &[f
     let strain: f64 = asm
         .couplings
         .iter()
-        .map(|c| {
-            let deflection = |x: &[f64]| -> f64 { c.reduced.iter().map(|&(r, a)| a * x[r]).sum() };
-            laws::potential(&c.law, deflection(x0)) - laws::potential(&c.law, deflection(x1))
-        })
+        .map(|c| coupling_potential(c, x0) - coupling_potential(c, x1))
         .sum();
     kinetic + strain
 }
