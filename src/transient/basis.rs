@@ -108,7 +108,9 @@ impl Smooth {
 /// the function rises to its maximum `3 sqrt(3) / 8` at `|z| = 1/sqrt(3)` and falls after it.
 #[inline(always)]
 fn atan_curvature_bound(lo: f64, hi: f64) -> f64 {
-    let z = (1.0 / 3.0f64.sqrt()).clamp(lo, hi);
+    // clamp to [lo, hi] (lo <= hi; max/min instead of f64::clamp, whose assertion would
+    // panic on a NaN bound: a NaN rate makes the remainder bound NaN, which is rejected).
+    let z = (1.0 / 3.0f64.sqrt()).max(lo).min(hi);
     let u = 1.0 + z * z;
     2.0 * z / (u * u)
 }
@@ -281,6 +283,9 @@ pub(crate) struct Operator {
     /// Workspace of [`Operator::fill`]: `L^-1 B` by rows, `d x fixed_size(p)`.
     rows: Vec<f64>,
     pub e: Vec<f64>,
+    /// The largest magnitude in each column of `E` (`p`): the weights of the smooth forces'
+    /// remainder bound ([`super::measures::Equation::e_column_max`]).
+    pub e_column_max: Vec<f64>,
 }
 
 impl Operator {
@@ -294,6 +299,7 @@ impl Operator {
             columns: vec![0.0; d * p],
             rows: vec![0.0; d * fixed_size(p)],
             e: vec![0.0; p * p],
+            e_column_max: vec![0.0; p],
         }
     }
 
@@ -347,6 +353,13 @@ impl Operator {
             16 => forces_through_factor::<16>(l, d, p, nl, hh, rows, columns, e),
             32 => forces_through_factor::<32>(l, d, p, nl, hh, rows, columns, e),
             _ => forces_through_factor::<MAX_SMOOTH>(l, d, p, nl, hh, rows, columns, e),
+        }
+        for (m, col) in self
+            .e_column_max
+            .iter_mut()
+            .zip(self.e.chunks_exact(p.max(1)))
+        {
+            *m = col.iter().fold(0.0f64, |m, v| m.max(v.abs()));
         }
         if explicit {
             // S^-1 into the scratch (the stacked matrix's storage is the work space meanwhile),

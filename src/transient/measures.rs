@@ -1,10 +1,12 @@
 //! The smooth forces' equation of one step, `w + E g(w) = w0`, solved by Newton in the space
 //! of the `p` measures (a handful: clutch frictions, constant drags, road loads).
 //!
-//! The solver runs at every step, with one evaluation of the forces in steady drive and in a
-//! decaying surge (a last Newton step is accepted without evaluating again when the forces'
-//! curvature bounds keep its residual within the tolerance), two or three around crossings:
-//! its cost is loop overhead and the latency of its divisions, not arithmetic. It is therefore written for a size known at compile time (`P` = `p` up to 8,
+//! The solver runs at every step. In steady drive it evaluates no force at all for most steps
+//! (the equation linearized where the laws were last evaluated is solved, and accepted when
+//! the forces' curvature bounds keep its residual with the exact laws within the tolerance);
+//! in a decaying surge once (a last Newton step accepted in the same way), two or three times
+//! around crossings: its cost is loop overhead and the latency of its divisions, not
+//! arithmetic. It is therefore written for a size known at compile time (`P` = `p` up to 8,
 //! inlined into the step; the next power of two above that, padded with zero forces, out of
 //! line), so that the small loops unroll and the matrices live on the stack.
 
@@ -34,26 +36,54 @@ const ZERO: Smooth = Smooth::Drag {
 /// semi-definite), the laws `g`, and the rates `w0` of the step without its smooth forces.
 pub(crate) struct Equation<'a> {
     pub e: &'a [f64],
+    /// The largest magnitude in each column of `E`.
+    pub e_column_max: &'a [f64],
     pub laws: &'a [Smooth],
     pub w0: &'a [f64],
 }
 
-/// Where the iteration starts and what it returns: on entry `g` holds the forces of the
-/// last step (the start is `w0 - E g`) and `predictor` either nothing or the last step's
-/// solution and slopes `[w; g']` (the start is then the solution of the equation with the
-/// forces linearized there); on return `w`, `g`, `gd` hold the solution, its forces and their
-/// slopes.
+/// Where the iteration starts and what it returns. On entry `g` holds the forces of the last
+/// step and `predictor` either nothing or the linearization they came from, `[w_a; g'(w_a);
+/// g(w_a)]` (the rates where the laws were last evaluated, their slopes and forces there). On
+/// return `g` holds the solution's forces and `linearization` the `3 p` values of the
+/// linearization they belong to, the predictor of the next step.
 pub(crate) struct Unknowns<'a> {
     pub predictor: &'a [f64],
-    pub w: &'a mut [f64],
     pub g: &'a mut [f64],
-    pub gd: &'a mut [f64],
+    pub linearization: &'a mut [f64],
+}
+
+impl Unknowns<'_> {
+    /// Writes the forces `g` and the linearization `(w_a, g'(w_a), g(w_a))` they belong to.
+    #[inline(always)]
+    fn write<const P: usize>(
+        self,
+        g: &[f64; P],
+        point: &[f64; P],
+        slopes: &[f64; P],
+        forces: &[f64; P],
+    ) {
+        let p = self.g.len();
+        self.g.copy_from_slice(&g[..p]);
+        let (w, rest) = self.linearization.split_at_mut(p);
+        let (gd, ga) = rest.split_at_mut(p);
+        w.copy_from_slice(&point[..p]);
+        gd.copy_from_slice(&slopes[..p]);
+        ga.copy_from_slice(&forces[..p]);
+    }
 }
 
 /// Solves the equation to `1e-13` of the rates' scale (accepting `1e-9` when Newton stalls
-/// at rounding level); false when it does not get there. The returned forces are the laws'
-/// at the returned rates, or their linearization when the last step was accepted by its
-/// remainder bound (the equation holds with the exact laws to the tolerance).
+/// at rounding level); false when it does not get there.
+///
+/// With a predictor, the equation is first solved with the forces linearized at its point
+/// `w_a` (one elimination): when Taylor's remainder bound over `[w_a, w]` keeps that
+/// solution's residual with the exact laws within the tolerance, it is the step's, with the
+/// linearized forces and the same linearization (no evaluation of the laws: in a steady drive
+/// or a slowly decaying surge most steps end here). Otherwise Newton starts from it, and a
+/// Newton step is accepted in the same way with the forces linearized where the laws were
+/// last evaluated. The returned forces therefore satisfy the equation with the exact laws to
+/// the tolerance, and they are the returned linearization's at the solution.
 #[inline(always)]
 pub(crate) fn solve(eq: &Equation, x: Unknowns) -> bool {
     match fixed_size(eq.laws.len()) {
@@ -92,52 +122,76 @@ fn fixed<const P: usize>(eq: &Equation, x: Unknowns) -> bool {
     laws[..p].copy_from_slice(eq.laws);
     let mut w0 = [0.0; P];
     w0[..p].copy_from_slice(eq.w0);
+    let mut weights = [0.0; P];
+    weights[..p].copy_from_slice(eq.e_column_max);
+    let scale = w0.iter().fold(1.0f64, |m, v| m.max(v.abs()));
+    let tolerance = 1e-13 * scale;
     let mut g = [0.0; P];
     g[..p].copy_from_slice(&x.g[..p]);
     let mut gd = [0.0; P];
     let mut res = [0.0; P];
-    // Start: w0 - E g_last, or the linearized solution about the last step's.
+    // Start: the solution with the forces linearized at the predictor's point, or w0 - E
+    // g_last.
     let mut w = w0;
-    for (col, gc) in e.iter().zip(&g) {
-        for (wr, ec) in w.iter_mut().zip(col) {
-            *wr -= ec * gc;
+    let mut started = false;
+    if x.predictor.len() == 3 * p {
+        let (point, rest) = x.predictor.split_at(p);
+        let (slopes, forces) = rest.split_at(p);
+        let (mut wa, mut ga) = ([0.0; P], [0.0; P]);
+        wa[..p].copy_from_slice(point);
+        gd[..p].copy_from_slice(slopes);
+        ga[..p].copy_from_slice(forces);
+        // res = w_a + E g_a - w0: the linearized equation's residual at w_a.
+        for ((r, a), b) in res.iter_mut().zip(&wa).zip(&w0) {
+            *r = a - b;
+        }
+        for (col, gc) in e.iter().zip(&ga) {
+            for (r, ec) in res.iter_mut().zip(col) {
+                *r += ec * gc;
+            }
+        }
+        if let Some(factors) = Factors::new(&e, &gd) {
+            let delta = factors.solve(&res);
+            if linearization_bound(&weights, &laws, &wa, &delta).is_some_and(|b| b <= tolerance) {
+                for j in 0..P {
+                    g[j] = ga[j] + gd[j] * delta[j];
+                }
+                x.write(&g, &wa, &gd, &ga);
+                return true;
+            }
+            for j in 0..P {
+                w[j] = wa[j] + delta[j];
+            }
+            started = true;
         }
     }
-    if x.predictor.len() == 2 * p {
-        let (last, slopes) = x.predictor.split_at(p);
-        let mut start = [0.0; P];
-        start[..p].copy_from_slice(last);
-        gd[..p].copy_from_slice(slopes);
-        for ((r, s), wr) in res.iter_mut().zip(&start).zip(&w) {
-            *r = s - wr;
-        }
-        if let Some(delta) = direction(&e, &gd, &res) {
-            for ((wr, s), dr) in w.iter_mut().zip(&start).zip(&delta) {
-                *wr = s + dr;
+    if !started {
+        for (col, gc) in e.iter().zip(&g) {
+            for (wr, ec) in w.iter_mut().zip(col) {
+                *wr -= ec * gc;
             }
         }
     }
-    let scale = w0.iter().fold(1.0f64, |m, v| m.max(v.abs()));
     let mut norm = residual(&e, &laws, &w, &w0, &mut g, &mut gd, &mut res);
     let mut converged = false;
     for _ in 0..60 {
-        if norm <= 1e-13 * scale {
+        if norm <= tolerance {
             converged = true;
             break;
         }
-        let Some(delta) = direction(&e, &gd, &res) else {
+        let Some(delta) = Factors::new(&e, &gd).map(|f| f.solve(&res)) else {
             break;
         };
-        if linearization_bound(&e, &laws, &w, &delta).is_some_and(|b| b <= 1e-13 * scale) {
+        if linearization_bound(&weights, &laws, &w, &delta).is_some_and(|b| b <= tolerance) {
             // The Newton step solves the equation with the forces linearized at w; their
             // remainder at w + delta leaves a residual of at most the bound: accept it with
-            // the linearized forces (the slopes stay those at w).
+            // the linearized forces (the linearization stays the one at w).
+            let mut solved = g;
             for j in 0..P {
-                w[j] += delta[j];
-                g[j] += gd[j] * delta[j];
+                solved[j] += gd[j] * delta[j];
             }
-            converged = true;
-            break;
+            x.write(&solved, &w, &gd, &g);
+            return true;
         }
         // Halve the step until the residual decreases (at most 30 times).
         let mut lambda = 1.0;
@@ -155,31 +209,26 @@ fn fixed<const P: usize>(eq: &Equation, x: Unknowns) -> bool {
             lambda *= 0.5;
         }
     }
-    x.w[..p].copy_from_slice(&w[..p]);
-    x.g[..p].copy_from_slice(&g[..p]);
-    x.gd[..p].copy_from_slice(&gd[..p]);
+    x.write(&g, &w, &gd, &g);
     converged || norm <= 1e-9 * scale
 }
 
 /// A bound on the residual `w + delta - w0 + E g(w + delta)` when `delta` solves the equation
-/// with the forces linearized at `w`: row `i` is at most `sum_j |E_ij| M_j delta_j² / 2` with
-/// `M_j` the bound on force `j`'s curvature between `w_j` and `w_j + delta_j`. None when it is
-/// not finite.
+/// with the forces linearized at `w`: every row is at most `sum_j max_i |E_ij| M_j delta_j² / 2`
+/// with `M_j` the bound on force `j`'s curvature between `w_j` and `w_j + delta_j` (`weights`
+/// holds the columns' largest magnitudes). None when it is not finite.
 #[inline(always)]
 fn linearization_bound<const P: usize>(
-    e: &[[f64; P]; P],
+    weights: &[f64; P],
     laws: &[Smooth; P],
     w: &[f64; P],
     delta: &[f64; P],
 ) -> Option<f64> {
-    let mut rows = [0.0; P];
-    for (j, col) in e.iter().enumerate() {
-        let remainder = 0.5 * laws[j].curvature_bound(w[j], w[j] + delta[j]) * delta[j] * delta[j];
-        for (r, ec) in rows.iter_mut().zip(col) {
-            *r += ec.abs() * remainder;
-        }
+    let mut bound = 0.0;
+    for j in 0..P {
+        bound +=
+            weights[j] * 0.5 * laws[j].curvature_bound(w[j], w[j] + delta[j]) * delta[j] * delta[j];
     }
-    let bound = rows.iter().fold(0.0f64, |m, &r| m.max(r));
     bound.is_finite().then_some(bound)
 }
 
@@ -207,101 +256,132 @@ fn residual<const P: usize>(
     res.iter().fold(0.0f64, |m, r| m.max(r.abs()))
 }
 
-/// The Newton direction: `(I + E diag(gd)) delta = -res`. E is positive semi-definite and
-/// `gd >= 0`, so the matrix is a diagonal scaling of `I + diag(gd)^1/2 E diag(gd)^1/2`
-/// (columns with `gd = 0` are those of the identity): elimination without pivoting is stable
-/// and every pivot is at least 1. None when a pivot is not finite.
-#[inline(always)]
-fn direction<const P: usize>(e: &[[f64; P]; P], gd: &[f64; P], res: &[f64; P]) -> Option<[f64; P]> {
-    let mut a = [[0.0; P]; P];
-    for c in 0..P {
-        for r in 0..P {
-            a[c][r] = e[c][r] * gd[c];
+/// The factors of the Newton matrix `I + E diag(gd)`. E is positive semi-definite and `gd >=
+/// 0`, so the matrix is a diagonal scaling of `I + diag(gd)^1/2 E diag(gd)^1/2` (columns with
+/// `gd = 0` are those of the identity): elimination without pivoting is stable and every
+/// pivot is at least 1.
+struct Factors<const P: usize> {
+    /// `L` (unit diagonal, strictly below) and `U` (strictly above; its diagonal's inverses in
+    /// `inverse_pivots`), column-major.
+    lu: [[f64; P]; P],
+    inverse_pivots: [f64; P],
+}
+
+impl<const P: usize> Factors<P> {
+    /// None when a pivot is not finite.
+    #[inline(always)]
+    fn new(e: &[[f64; P]; P], gd: &[f64; P]) -> Option<Self> {
+        let mut a = [[0.0; P]; P];
+        for c in 0..P {
+            for r in 0..P {
+                a[c][r] = e[c][r] * gd[c];
+            }
+            a[c][c] += 1.0;
         }
-        a[c][c] += 1.0;
-    }
-    let mut b = res.map(|r| -r);
-    let mut inverse_pivots = [0.0; P];
-    for k in 0..P {
-        let pivot = a[k][k];
-        if !(pivot > 0.0 && pivot.is_finite()) {
-            return None;
-        }
-        let inv = 1.0 / pivot;
-        inverse_pivots[k] = inv;
-        for r in k + 1..P {
-            a[k][r] *= inv;
-        }
-        for c in k + 1..P {
-            let f = a[c][k];
+        let mut inverse_pivots = [0.0; P];
+        for k in 0..P {
+            let pivot = a[k][k];
+            if !(pivot > 0.0 && pivot.is_finite()) {
+                return None;
+            }
+            let inv = 1.0 / pivot;
+            inverse_pivots[k] = inv;
             for r in k + 1..P {
-                a[c][r] -= a[k][r] * f;
+                a[k][r] *= inv;
+            }
+            for c in k + 1..P {
+                let f = a[c][k];
+                for r in k + 1..P {
+                    a[c][r] -= a[k][r] * f;
+                }
             }
         }
-        let f = b[k];
-        for r in k + 1..P {
-            b[r] -= a[k][r] * f;
-        }
+        Some(Factors {
+            lu: a,
+            inverse_pivots,
+        })
     }
-    for k in (0..P).rev() {
-        let x = b[k] * inverse_pivots[k];
-        b[k] = x;
-        for r in 0..k {
-            b[r] -= a[k][r] * x;
+
+    /// The direction `delta` with `(I + E diag(gd)) delta = -res`.
+    #[inline(always)]
+    fn solve(&self, res: &[f64; P]) -> [f64; P] {
+        let a = &self.lu;
+        let mut b = res.map(|r| -r);
+        for k in 0..P {
+            let f = b[k];
+            for r in k + 1..P {
+                b[r] -= a[k][r] * f;
+            }
         }
+        for k in (0..P).rev() {
+            let x = b[k] * self.inverse_pivots[k];
+            b[k] = x;
+            for r in 0..k {
+                b[r] -= a[k][r] * x;
+            }
+        }
+        b
     }
-    Some(b)
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
 
-    /// Newton on a 3-measure system against a fixed-point solution computed independently
-    /// (bisection on each measure of a diagonal E), and the padded size against the exact.
-    #[test]
-    fn solves_a_diagonal_system_and_padding_changes_nothing() {
-        let laws = [
-            Smooth::Friction {
-                amplitude: 3.0,
-                sigma: 100.0,
-            },
-            Smooth::Drag {
-                amplitude: 0.1,
-                smoothing: 50.0,
-            },
-            Smooth::Road {
-                rolling: 200.0,
-                aero: 0.4,
-                smoothing: 10.0,
-            },
-        ];
-        let e = [0.02, 0.0, 0.0, 0.0, 0.5, 0.0, 0.0, 0.0, 0.01];
-        let w0 = [0.3, -0.02, 25.0];
-        let run = |padded: bool| {
-            let (mut w, mut g, mut gd) = ([0.0; 3], [0.0; 3], [0.0; 3]);
-            let eq = Equation {
-                e: &e,
-                laws: &laws,
-                w0: &w0,
-            };
-            let x = Unknowns {
-                predictor: &[],
-                w: &mut w,
-                g: &mut g,
-                gd: &mut gd,
-            };
-            assert!(if padded {
-                fixed::<16>(&eq, x)
-            } else {
-                solve(&eq, x)
-            });
-            (w, g)
+    const LAWS: [Smooth; 3] = [
+        Smooth::Friction {
+            amplitude: 3.0,
+            sigma: 100.0,
+        },
+        Smooth::Drag {
+            amplitude: 0.1,
+            smoothing: 50.0,
+        },
+        Smooth::Road {
+            rolling: 200.0,
+            aero: 0.4,
+            smoothing: 10.0,
+        },
+    ];
+    /// A diagonal E: each measure's equation can be solved alone.
+    const E: [f64; 9] = [0.02, 0.0, 0.0, 0.0, 0.5, 0.0, 0.0, 0.0, 0.01];
+
+    /// Solves for `w0` from the predictor (and the last forces `g`); returns the rates `w0 - E
+    /// g`, the forces and the linearization.
+    fn run(
+        w0: [f64; 3],
+        g: [f64; 3],
+        predictor: &[f64],
+        padded: bool,
+    ) -> ([f64; 3], [f64; 3], [f64; 9]) {
+        let (mut g, mut linearization) = (g, [0.0; 9]);
+        let eq = Equation {
+            e: &E,
+            e_column_max: &[0.02, 0.5, 0.01],
+            laws: &LAWS,
+            w0: &w0,
         };
-        let (w, g) = run(false);
+        let x = Unknowns {
+            predictor,
+            g: &mut g,
+            linearization: &mut linearization,
+        };
+        assert!(if padded {
+            fixed::<16>(&eq, x)
+        } else {
+            solve(&eq, x)
+        });
+        let w = std::array::from_fn(|j| w0[j] - E[j * 4] * g[j]);
+        (w, g, linearization)
+    }
+
+    /// Checks `w` against the root of each measure's equation found by bisection (monotone
+    /// in w), the equation with the exact laws to the tolerance, and the forces against the
+    /// returned linearization at `w`.
+    fn check(w0: [f64; 3], (w, g, lin): ([f64; 3], [f64; 3], [f64; 9])) {
+        let tolerance = 1e-13 * w0.iter().fold(1.0f64, |m, v| m.max(v.abs()));
         for j in 0..3 {
-            // Bisection of w + e_jj g_j(w) = w0_j (monotone in w).
-            let f = |v: f64| v + e[j * 4] * laws[j].eval(v).0 - w0[j];
+            let f = |v: f64| v + E[j * 4] * LAWS[j].eval(v).0 - w0[j];
             let (mut lo, mut hi) = (-100.0, 100.0);
             for _ in 0..200 {
                 let mid = 0.5 * (lo + hi);
@@ -312,16 +392,46 @@ mod tests {
                 "{j}: {} vs {lo}",
                 w[j]
             );
-            // The returned force is the law's at w, or its linearization accepted by the
-            // remainder bound: the equation holds with the exact force to the tolerance.
-            let exact = w[j] + e[j * 4] * laws[j].eval(w[j]).0 - w0[j];
-            assert!(exact.abs() <= 1e-13 * 25.0, "{j}: residual {exact}");
-            assert!((w[j] + e[j * 4] * g[j] - w0[j]).abs() <= 1e-13 * 25.0);
+            // The returned force may be a linearization accepted by its remainder bound:
+            // the equation holds with the exact force to the tolerance.
+            let exact = f(w[j]);
+            assert!(exact.abs() <= tolerance, "{j}: residual {exact}");
+            let linearized = lin[6 + j] + lin[3 + j] * (w[j] - lin[j]);
+            assert!(
+                (g[j] - linearized).abs() <= 1e-12 * (1.0 + g[j].abs()),
+                "{j}"
+            );
         }
-        let (wp, gp) = run(true);
+    }
+
+    /// Newton on a 3-measure system against a fixed-point solution computed independently,
+    /// and the padded size against the exact.
+    #[test]
+    fn solves_a_diagonal_system_and_padding_changes_nothing() {
+        let w0 = [0.3, -0.02, 25.0];
+        let solved = run(w0, [0.0; 3], &[], false);
+        check(w0, solved);
+        let (wp, gp, _) = run(w0, [0.0; 3], &[], true);
         for j in 0..3 {
-            assert!((wp[j] - w[j]).abs() <= 1e-14 * (1.0 + w[j].abs()));
-            assert!((gp[j] - g[j]).abs() <= 1e-12 * (1.0 + g[j].abs()));
+            assert!((wp[j] - solved.0[j]).abs() <= 1e-14 * (1.0 + wp[j].abs()));
+            assert!((gp[j] - solved.1[j]).abs() <= 1e-12 * (1.0 + gp[j].abs()));
         }
+    }
+
+    /// The next step from the returned linearization: a small change of the rates is solved
+    /// by the linearized equation alone (the linearization comes back unchanged), a large one
+    /// by Newton from it; both to the tolerance with the exact laws.
+    #[test]
+    fn the_predictor_solves_small_changes_without_evaluating_the_laws() {
+        let w0 = [0.3, -0.02, 25.0];
+        let (_, g, lin) = run(w0, [0.0; 3], &[], false);
+        let near = [0.3 + 1e-9, -0.02 - 1e-10, 25.0 + 1e-8];
+        let solved = run(near, g, &lin, false);
+        assert_eq!(solved.2, lin, "the linearization was kept");
+        check(near, solved);
+        let far = [0.25, 0.03, 26.0];
+        let solved = run(far, g, &lin, false);
+        assert_ne!(solved.2, lin, "the laws were evaluated again");
+        check(far, solved);
     }
 }

@@ -186,9 +186,11 @@ pub struct Simulator {
     warnings: Vec<String>,
     track_energy: bool,
     energy: EnergyBalance,
-    /// The rates of the smooth forces' measures that the last step solved for, and the
-    /// forces' slopes there, `[w; g']` (the Newton predictor of the next step, also across a
-    /// switch of basis: the measures are physical); `2 p` values, in use once `predicting`.
+    /// The linearization of the smooth forces the last step ended with, `[w_a; g'(w_a);
+    /// g(w_a)]` (the measures' rates where the laws were last evaluated, the slopes and forces
+    /// there): the Newton predictor of the next step, also across a switch of basis (the
+    /// measures are physical; the new configuration's laws are evaluated at `w_a` again);
+    /// `3 p` values, in use once `predicting`.
     predictor: Vec<f64>,
     /// Whether `predictor` holds a step's solution (not after initialization).
     predicting: bool,
@@ -231,8 +233,8 @@ struct Workspace {
     xd: Vec<f64>,
     x_projected: Vec<f64>,
     xd_projected: Vec<f64>,
-    /// The smooth forces' measures and slopes the last trial step solved for, `[w; g']`
-    /// (swapped into the predictor when the step is committed).
+    /// The linearization of the smooth forces the last trial step ended with (swapped into
+    /// the predictor when the step is committed).
     solution: Vec<f64>,
     scratch: Vec<f64>,
     /// The switching couplings' measures at the end of the trial step, and the vector
@@ -329,7 +331,7 @@ impl Simulator {
             xd: v(n),
             x_projected: v(n),
             xd_projected: v(n),
-            solution: v(2 * p),
+            solution: v(3 * p),
             scratch: v(n * n),
             ends: v(basis::padded_rows(switching.len())),
             packed: v(n + p + 2),
@@ -358,7 +360,7 @@ impl Simulator {
             warnings: Vec::new(),
             track_energy: false,
             energy: EnergyBalance::default(),
-            predictor: v(2 * p),
+            predictor: v(3 * p),
             predicting: false,
             arch: pulp::Arch::new(),
         })
@@ -663,14 +665,17 @@ impl Simulator {
                 "the basis dimension differs (other solver options)".into(),
             ));
         }
-        if !(s.predictor.is_empty() || s.predictor.len() == 2 * self.sources.len()) {
+        let p = self.sources.len();
+        // Version 2 states carry `[w; g']` (the last solution and slopes): the laws are
+        // evaluated at that point (below) to make it a linearization.
+        if !(s.predictor.is_empty() || s.predictor.len() == 3 * p || s.predictor.len() == 2 * p) {
             return Err(TransientError::State(
                 "the Newton predictor does not fit the model".into(),
             ));
         }
         self.predicting = !s.predictor.is_empty();
         if self.predicting {
-            self.predictor.copy_from_slice(&s.predictor);
+            self.predictor[..s.predictor.len()].copy_from_slice(&s.predictor);
         }
         self.q[..d].copy_from_slice(&s.q);
         self.v[..d].copy_from_slice(&s.v);
@@ -679,6 +684,9 @@ impl Simulator {
         self.steps = s.steps;
         self.torque = s.torque;
         self.switches = s.switches;
+        if s.predictor.len() == 2 * p {
+            self.linearize_predictor();
+        }
         let [w, vi, mo, hy, dr, ro] = s.energy;
         self.energy = EnergyBalance {
             engine_work: w,
@@ -925,19 +933,18 @@ impl Simulator {
         if p > 0 {
             let equation = measures::Equation {
                 e: &op.e[..p * p],
+                e_column_max: &op.e_column_max[..p],
                 laws: &b.smooth,
                 w0: &ws.lin[d..d + p],
             };
-            let (w, gd) = ws.solution.split_at_mut(p);
             let unknowns = measures::Unknowns {
                 predictor: if self.predicting {
                     &self.predictor
                 } else {
                     &[]
                 },
-                w,
                 g: &mut ws.g1,
-                gd,
+                linearization: &mut ws.solution,
             };
             if !measures::solve(&equation, unknowns) {
                 return Err(TransientError::NoConvergence {
@@ -1090,7 +1097,24 @@ impl Simulator {
         }
         self.key = key;
         self.recompute_acceleration();
+        self.linearize_predictor();
         Ok(())
+    }
+
+    /// Evaluates the current configuration's smooth laws at the predictor's point again (after
+    /// a switch that may change them: a clutch stage's friction), so that the predictor is the
+    /// linearization of the laws in force.
+    fn linearize_predictor(&mut self) {
+        if !self.predicting {
+            return;
+        }
+        let laws = &self.bases[self.current].smooth;
+        let p = laws.len();
+        let (point, rest) = self.predictor.split_at_mut(p);
+        let (slopes, forces) = rest.split_at_mut(p);
+        for (j, law) in laws.iter().enumerate() {
+            (forces[j], slopes[j]) = law.eval(point[j]);
+        }
     }
 }
 
@@ -1234,6 +1258,36 @@ mod tests {
         assert_eq!(bits(&baseline.q), bits(&dispatched.q));
         assert_eq!(bits(&baseline.v), bits(&dispatched.v));
         assert_eq!(bits(&baseline.g), bits(&dispatched.g));
+    }
+
+    /// A state of format version 2 carries the predictor as the rates and slopes `[w; g']`;
+    /// restored, the laws are evaluated at `w` to make it a linearization. Cut from a version 3
+    /// predictor (whose point is where the laws were evaluated), it restores the same
+    /// linearization and the run goes on bit for bit.
+    #[test]
+    fn a_version_2_predictor_restores_to_the_same_run() {
+        let model = Model::default_model();
+        let mut s = Simulator::new(&model, SolverOptions::default()).unwrap();
+        s.initialize(2000.0, 60.0).unwrap();
+        let torque = |k: usize| 60.0 + 20.0 * (k as f64 * 1e-3).sin();
+        for k in 0..500 {
+            s.step(torque(k)).unwrap();
+        }
+        let mut state = s.snapshot();
+        let p = state.g.len();
+        assert_eq!(state.predictor.len(), 3 * p);
+        state.predictor.truncate(2 * p);
+        let mut other = Simulator::new(&model, SolverOptions::default()).unwrap();
+        other.restore(&state).unwrap();
+        for k in 500..1500 {
+            s.step(torque(k)).unwrap();
+            other.step(torque(k)).unwrap();
+        }
+        let bits = |x: &[f64]| x.iter().map(|v| v.to_bits()).collect::<Vec<_>>();
+        let (a, b) = (s.snapshot(), other.snapshot());
+        assert_eq!(bits(&a.q), bits(&b.q));
+        assert_eq!(bits(&a.v), bits(&b.v));
+        assert_eq!(bits(&a.predictor), bits(&b.predictor));
     }
 
     /// The energy a switch's projection leaves out, by [`super::projection_loss`], against the

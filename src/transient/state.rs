@@ -4,15 +4,16 @@
 //! FNV-1a 64-bit checksum of everything before it. The payload holds the dimensions (to reject
 //! a state of another model), the step count, held torque, switch count, configuration (one
 //! tag byte and one stage byte per coupling), the basis coordinates, velocities, accelerations,
-//! smooth forces, the energy accumulators and (version 2) the Newton predictor of the next
-//! step (empty, or the rates and slopes of the smooth forces). Version 1 buffers are read with
-//! an empty predictor.
+//! smooth forces, the energy accumulators and (from version 2) the Newton predictor of the next
+//! step: empty, or (version 3) the linearization of the smooth forces `[w_a; g'(w_a); g(w_a)]`,
+//! (version 2) the last rates and slopes `[w; g']`, which the simulator linearizes at `w` on
+//! restore. Version 1 buffers are read with an empty predictor.
 
 use super::TransientError;
 use crate::laws::{ClutchSide, ClutchState, MeshState, State};
 
 const MAGIC: &[u8; 4] = b"DLSS";
-const VERSION: u32 = 2;
+const VERSION: u32 = 3;
 
 /// A copy of a [`super::Simulator`]'s dynamic state (the cached bases are not part of it: they
 /// are rebuilt identically from the configuration).
@@ -162,7 +163,7 @@ impl SimulatorState {
             return Err(bad("not a Driveline simulator state (bad magic)"));
         }
         let version = u32::from_le_bytes(bytes[4..8].try_into().expect("4 bytes"));
-        if version != VERSION && version != 1 {
+        if !(1..=VERSION).contains(&version) {
             return Err(TransientError::State(format!(
                 "state format version {version}, this build reads versions 1 to {VERSION}"
             )));
