@@ -4,8 +4,8 @@
 //! The solver runs at every step. In steady drive it evaluates no force at all for most steps
 //! (the equation linearized where the laws were last evaluated is solved, and accepted when
 //! the forces' curvature bounds keep its residual with the exact laws within the tolerance);
-//! in a decaying surge once (a last Newton step accepted in the same way), two or three times
-//! around crossings: its cost is loop overhead and the latency of its divisions, not
+//! in a decaying surge one law once (the clutch friction, linearized again), two or three
+//! times around crossings: its cost is loop overhead and the latency of its divisions, not
 //! arithmetic. It is therefore written for a size known at compile time (`P` = `p` up to 8,
 //! inlined into the step; the next power of two above that, padded with zero forces, out of
 //! line), so that the small loops unroll and the matrices live on the stack.
@@ -79,11 +79,14 @@ impl Unknowns<'_> {
 /// With a predictor, the equation is first solved with the forces linearized at its point
 /// `w_a` (one elimination): when Taylor's remainder bound over `[w_a, w]` keeps that
 /// solution's residual with the exact laws within the tolerance, it is the step's, with the
-/// linearized forces and the same linearization (no evaluation of the laws: in a steady drive
-/// or a slowly decaying surge most steps end here). Otherwise Newton starts from it, and a
-/// Newton step is accepted in the same way with the forces linearized where the laws were
-/// last evaluated. The returned forces therefore satisfy the equation with the exact laws to
-/// the tolerance, and they are the returned linearization's at the solution.
+/// linearized forces and the same linearization (no evaluation of the laws: in steady drive
+/// most steps end here). Otherwise the laws whose remainder takes more than their share of
+/// the tolerance are linearized again at that solution and the equation solved again (in a
+/// decaying surge, the clutch friction alone: a rank-one update of the factors), a few times;
+/// then Newton starts from the last solution, and a Newton step is accepted in the same way
+/// with the forces linearized where the laws were last evaluated. The returned forces
+/// therefore satisfy the equation with the exact laws to the tolerance, and they are the
+/// returned linearization's at the solution.
 #[inline(always)]
 pub(crate) fn solve(eq: &Equation, x: Unknowns) -> bool {
     match fixed_size(eq.laws.len()) {
@@ -141,28 +144,72 @@ fn fixed<const P: usize>(eq: &Equation, x: Unknowns) -> bool {
         wa[..p].copy_from_slice(point);
         gd[..p].copy_from_slice(slopes);
         ga[..p].copy_from_slice(forces);
-        // res = w_a + E g_a - w0: the linearized equation's residual at w_a.
-        for ((r, a), b) in res.iter_mut().zip(&wa).zip(&w0) {
-            *r = a - b;
-        }
-        for (col, gc) in e.iter().zip(&ga) {
-            for (r, ec) in res.iter_mut().zip(col) {
-                *r += ec * gc;
-            }
-        }
-        if let Some(factors) = Factors::new(&e, &gd) {
-            let delta = factors.solve(&res);
-            if linearization_bound(&weights, &laws, &wa, &delta).is_some_and(|b| b <= tolerance) {
-                for j in 0..P {
-                    g[j] = ga[j] + gd[j] * delta[j];
+        if let Some(mut factors) = Factors::new(&e, &gd) {
+            // A rank-one change of the factored matrix: column `j` plus `u`, and `z = A^-1 u`
+            // (Sherman-Morrison: the solution is `x - z x_j / (1 + z_j)`).
+            let mut update: Option<(usize, [f64; P])> = None;
+            for iteration in 0..RELINEARIZATIONS {
+                // The equation with the forces linearized at the anchors: its residual at the
+                // anchors is w_a + E g_a - w0, its solution w_a + delta.
+                for ((r, a), b) in res.iter_mut().zip(&wa).zip(&w0) {
+                    *r = a - b;
                 }
-                x.write(&g, &wa, &gd, &ga);
-                return true;
+                for (col, gc) in e.iter().zip(&ga) {
+                    for (r, ec) in res.iter_mut().zip(col) {
+                        *r += ec * gc;
+                    }
+                }
+                let mut delta = factors.solve(&res);
+                if let Some((j, z)) = &update {
+                    let f = delta[*j] / (1.0 + z[*j]);
+                    for (dr, zr) in delta.iter_mut().zip(z) {
+                        *dr -= zr * f;
+                    }
+                }
+                let remainders = remainders(&weights, &laws, &wa, &delta);
+                let bound: f64 = remainders.iter().sum();
+                if !bound.is_finite() {
+                    break;
+                }
+                for j in 0..P {
+                    w[j] = wa[j] + delta[j];
+                }
+                started = true;
+                if bound <= tolerance {
+                    for j in 0..P {
+                        g[j] = ga[j] + gd[j] * delta[j];
+                    }
+                    x.write(&g, &wa, &gd, &ga);
+                    return true;
+                }
+                // The laws whose remainder takes more than their share of the tolerance are
+                // linearized again at the solution (in a surge the clutch friction alone).
+                let share = tolerance / P as f64;
+                let mut changed = [false; P];
+                for j in 0..P {
+                    if remainders[j] > share {
+                        changed[j] = true;
+                        let slope = gd[j];
+                        wa[j] = w[j];
+                        (ga[j], gd[j]) = laws[j].eval(w[j]);
+                        if iteration == 0 && update.is_none() {
+                            // u = E e_j (g'_new - g'_old); z = A^-1 u.
+                            let u = e[j].map(|ec| -ec * (gd[j] - slope));
+                            update = Some((j, factors.solve(&u)));
+                        } else {
+                            update = None;
+                        }
+                    }
+                }
+                if changed.iter().filter(|&&c| c).count() > 1 || (iteration > 0 && update.is_none())
+                {
+                    let Some(f) = Factors::new(&e, &gd) else {
+                        break;
+                    };
+                    factors = f;
+                    update = None;
+                }
             }
-            for j in 0..P {
-                w[j] = wa[j] + delta[j];
-            }
-            started = true;
         }
     }
     if !started {
@@ -211,6 +258,26 @@ fn fixed<const P: usize>(eq: &Equation, x: Unknowns) -> bool {
     }
     x.write(&g, &w, &gd, &g);
     converged || norm <= 1e-9 * scale
+}
+
+/// How often the predictor's linearization is corrected law by law before Newton takes
+/// over.
+const RELINEARIZATIONS: usize = 4;
+
+/// The terms of [`linearization_bound`], one per law: `max_i |E_ij| M_j delta_j² / 2`.
+#[inline(always)]
+fn remainders<const P: usize>(
+    weights: &[f64; P],
+    laws: &[Smooth; P],
+    w: &[f64; P],
+    delta: &[f64; P],
+) -> [f64; P] {
+    let mut out = [0.0; P];
+    for j in 0..P {
+        out[j] =
+            weights[j] * 0.5 * laws[j].curvature_bound(w[j], w[j] + delta[j]) * delta[j] * delta[j];
+    }
+    out
 }
 
 /// A bound on the residual `w + delta - w0 + E g(w + delta)` when `delta` solves the equation
@@ -419,8 +486,9 @@ mod tests {
     }
 
     /// The next step from the returned linearization: a small change of the rates is solved
-    /// by the linearized equation alone (the linearization comes back unchanged), a large one
-    /// by Newton from it; both to the tolerance with the exact laws.
+    /// by the linearized equation alone (the linearization comes back unchanged), a larger
+    /// one of the friction's rate by linearizing that law again, a large one of every rate by
+    /// Newton from it; all to the tolerance with the exact laws.
     #[test]
     fn the_predictor_solves_small_changes_without_evaluating_the_laws() {
         let w0 = [0.3, -0.02, 25.0];
@@ -429,6 +497,17 @@ mod tests {
         let solved = run(near, g, &lin, false);
         assert_eq!(solved.2, lin, "the linearization was kept");
         check(near, solved);
+        // A change the friction's linearization does not cover (its slope varies fast near
+        // zero rate): that law alone is linearized again, the others keep their points.
+        let friction = [0.25, -0.02, 25.0];
+        let solved = run(friction, g, &lin, false);
+        assert_ne!(solved.2[0], lin[0], "the friction was evaluated again");
+        assert_eq!(
+            solved.2[1..3],
+            lin[1..3],
+            "the other laws kept their points"
+        );
+        check(friction, solved);
         let far = [0.25, 0.03, 26.0];
         let solved = run(far, g, &lin, false);
         assert_ne!(solved.2, lin, "the laws were evaluated again");
