@@ -1260,6 +1260,77 @@ mod tests {
         assert_eq!(bits(&baseline.g), bits(&dispatched.g));
     }
 
+    /// The factored operator of a partial step (the bordered factor: `L` and `L^-1 B` in one
+    /// elimination) against the dense inverse of `S = I + h/2 C + h^2/4 K`: `E = h/2 B^T S^-1
+    /// B`, and the linear part and end velocity of a step from a given right-hand side.
+    #[test]
+    fn the_partial_step_operator_matches_the_dense_inverse() {
+        let model = Model::default_model();
+        let mut s = Simulator::new(&model, SolverOptions::default()).unwrap();
+        s.initialize(2000.0, 60.0).unwrap();
+        let b = &s.bases[s.current];
+        let (d, p) = (b.dim, b.smooth.len());
+        for explicit in [false, true] {
+            let h = 0.37e-4;
+            let mut op = super::Operator::with_capacity(d, p);
+            op.fill(b, h, explicit, &mut vec![0.0; d * d]).unwrap();
+            let mut sm = vec![0.0; d * d];
+            for j in 0..d {
+                for i in 0..d {
+                    sm[i + j * d] = 0.5 * h * b.damping[i + j * d];
+                }
+                sm[j + j * d] += 1.0 + 0.25 * h * h * b.stiffness[j];
+            }
+            let mut inv = vec![0.0; d * d];
+            super::dense::spd_inverse(&mut sm.clone(), d, &mut inv, &mut vec![0.0; d * d]).unwrap();
+            let mut sb = vec![0.0; d * p];
+            for k in 0..p {
+                super::dense::matvec(
+                    &inv,
+                    d,
+                    d,
+                    &b.nl[k * d..(k + 1) * d],
+                    &mut sb[k * d..(k + 1) * d],
+                );
+            }
+            for k in 0..p {
+                for l in 0..p {
+                    let exact = 0.5
+                        * h
+                        * super::dense::dot(&b.nl[k * d..(k + 1) * d], &sb[l * d..(l + 1) * d]);
+                    let got = op.e[k + l * p];
+                    assert!(got.abs() <= op.e_column_max[l], "column maximum of E");
+                    assert!(
+                        (got - exact).abs() <= 1e-12 * exact.abs().max(1e-300) + 1e-18,
+                        "E[{k},{l}] {got} vs {exact}"
+                    );
+                }
+            }
+            let r: Vec<f64> = (0..d).map(|i| (i as f64 * 0.3).cos()).collect();
+            let mut out = vec![0.0; d + p];
+            op.linear(d, p, &r, &mut out);
+            let mut exact = vec![0.0; d];
+            super::dense::matvec(&inv, d, d, &r, &mut exact);
+            for k in 0..p {
+                let m = super::dense::dot(&b.nl[k * d..(k + 1) * d], &exact);
+                assert!(
+                    (out[d + k] - m).abs() <= 1e-12 * (1.0 + m.abs()),
+                    "measure {k}"
+                );
+            }
+            let g: Vec<f64> = (0..p).map(|k| 1.0 + k as f64).collect();
+            op.finish(d, &g, &mut out);
+            for i in 0..d {
+                let v = exact[i] - (0..p).map(|k| 0.5 * h * g[k] * sb[i + k * d]).sum::<f64>();
+                assert!(
+                    (out[i] - v).abs() <= 1e-12 * (1.0 + v.abs()),
+                    "velocity {i}: {} vs {v}",
+                    out[i]
+                );
+            }
+        }
+    }
+
     /// A state of format version 2 carries the predictor as the rates and slopes `[w; g']`;
     /// restored, the laws are evaluated at `w` to make it a linearization. Cut from a version 3
     /// predictor (whose point is where the laws were evaluated), it restores the same
