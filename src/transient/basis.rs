@@ -675,7 +675,7 @@ pub(crate) fn build(
                 bounds,
                 measure_norm: measure_norm.clone(),
                 highest_hz,
-                op: Operator::with_capacity(d, p),
+                op: Operator::with_capacity(0, 0), // the filled operator below
                 switch_rows: Vec::new(),
             };
             let mut op = Operator::with_capacity(d, p);
@@ -761,7 +761,7 @@ pub(crate) fn build(
                 bounds,
                 measure_norm: measure_norm.clone(),
                 highest_hz,
-                op: Operator::with_capacity(d, p),
+                op: Operator::with_capacity(0, 0), // the filled operator below
                 switch_rows: Vec::new(),
             };
             let mut op = Operator::with_capacity(d, p);
