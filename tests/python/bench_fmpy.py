@@ -2,8 +2,9 @@
 torque input, doStep of 1 ms, get 8 outputs) at the operating points of benches/fmu.rs, 2000 rpm:
 (1) 60 N.m mean with a 5 Hz swing of +-20 N.m, a fresh instance every 1000 steps (not timed);
 (2) the main job's tip-in, 6.2 N.m raised to 80 N.m between 0.2 and 0.3 s, its first 3 s, a
-fresh instance every 3000 steps. fmpy's own overhead is each time minus the FMU's doStep cost
-of the same case that `cargo bench --bench fmu` measures (two estimates of the same overhead).
+fresh instance every 3000 steps; (3) steady drive at a constant 60 N.m (no crossings), 3000
+steps. fmpy's own overhead is each time minus the FMU's doStep cost of the same case that
+`cargo bench --bench fmu` measures (three estimates of the same overhead).
 Usage: python bench_fmpy.py [REPEATS]"""
 import math
 import sys
@@ -41,7 +42,12 @@ def median_step(torque, steps, repeats):
     return samples[len(samples) // 2]
 
 
+def steady(k):
+    return 60.0
+
+
 repeats = int(sys.argv[1]) if len(sys.argv) > 1 else 7
-for name, torque, steps in [("rattle", rattle, CYCLE), ("tip-in", tip_in, 3000)]:
+cases = [("rattle", rattle, CYCLE), ("tip-in", tip_in, 3000), ("steady", steady, 3000)]
+for name, torque, steps in cases:
     t = median_step(torque, steps, repeats)
     print(f"fmpy setReal + doStep + getReal(8), {name}: median {t * 1e6:.1f} us per step")
