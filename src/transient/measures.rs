@@ -291,11 +291,7 @@ fn linearization_bound<const P: usize>(
     w: &[f64; P],
     delta: &[f64; P],
 ) -> Option<f64> {
-    let mut bound = 0.0;
-    for j in 0..P {
-        bound +=
-            weights[j] * 0.5 * laws[j].curvature_bound(w[j], w[j] + delta[j]) * delta[j] * delta[j];
-    }
+    let bound: f64 = remainders(weights, laws, w, delta).iter().sum();
     bound.is_finite().then_some(bound)
 }
 
