@@ -185,10 +185,10 @@ fn fixed<const P: usize>(eq: &Equation, x: Unknowns) -> bool {
                 // The laws whose remainder takes more than their share of the tolerance are
                 // linearized again at the solution (in a surge the clutch friction alone).
                 let share = tolerance / P as f64;
-                let mut changed = [false; P];
+                let mut relinearized = 0;
                 for j in 0..P {
                     if remainders[j] > share {
-                        changed[j] = true;
+                        relinearized += 1;
                         let slope = gd[j];
                         wa[j] = w[j];
                         (ga[j], gd[j]) = laws[j].eval(w[j]);
@@ -201,8 +201,7 @@ fn fixed<const P: usize>(eq: &Equation, x: Unknowns) -> bool {
                         }
                     }
                 }
-                if changed.iter().filter(|&&c| c).count() > 1 || (iteration > 0 && update.is_none())
-                {
+                if relinearized > 1 || (iteration > 0 && update.is_none()) {
                     let Some(f) = Factors::new(&e, &gd) else {
                         break;
                     };

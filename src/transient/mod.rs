@@ -1260,9 +1260,10 @@ mod tests {
         assert_eq!(bits(&baseline.g), bits(&dispatched.g));
     }
 
-    /// The factored operator of a partial step (the bordered factor: `L` and `L^-1 B` in one
-    /// elimination) against the dense inverse of `S = I + h/2 C + h^2/4 K`: `E = h/2 B^T S^-1
-    /// B`, and the linear part and end velocity of a step from a given right-hand side.
+    /// The operators of a step, factored (a partial step's: `L` and `L^-1 B`) and explicit (the
+    /// nominal step's: `[S^-1; B^T S^-1]`), against the dense inverse of `S = I + h/2 C + h^2/4
+    /// K`: `E = h/2 B^T S^-1 B` and its column maxima, and the linear part and end velocity of a
+    /// step from a given right-hand side.
     #[test]
     fn the_partial_step_operator_matches_the_dense_inverse() {
         let model = Model::default_model();
