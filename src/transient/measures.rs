@@ -151,14 +151,7 @@ fn fixed<const P: usize>(eq: &Equation, x: Unknowns) -> bool {
             for iteration in 0..RELINEARIZATIONS {
                 // The equation with the forces linearized at the anchors: its residual at the
                 // anchors is w_a + E g_a - w0, its solution w_a + delta.
-                for ((r, a), b) in res.iter_mut().zip(&wa).zip(&w0) {
-                    *r = a - b;
-                }
-                for (col, gc) in e.iter().zip(&ga) {
-                    for (r, ec) in res.iter_mut().zip(col) {
-                        *r += ec * gc;
-                    }
-                }
+                equation_residual(&e, &wa, &w0, &ga, &mut res);
                 let mut delta = factors.solve(&res);
                 if let Some((j, z)) = &update {
                     let f = delta[*j] / (1.0 + z[*j]);
@@ -186,22 +179,22 @@ fn fixed<const P: usize>(eq: &Equation, x: Unknowns) -> bool {
                 // linearized again at the solution (in a surge the clutch friction alone).
                 let share = tolerance / P as f64;
                 let mut relinearized = 0;
+                let mut last = (0, 0.0);
                 for j in 0..P {
                     if remainders[j] > share {
                         relinearized += 1;
-                        let slope = gd[j];
+                        last = (j, gd[j]);
                         wa[j] = w[j];
                         (ga[j], gd[j]) = laws[j].eval(w[j]);
-                        if iteration == 0 && update.is_none() {
-                            // u = E e_j (g'_new - g'_old); z = A^-1 u.
-                            let u = e[j].map(|ec| -ec * (gd[j] - slope));
-                            update = Some((j, factors.solve(&u)));
-                        } else {
-                            update = None;
-                        }
                     }
                 }
-                if relinearized > 1 || (iteration > 0 && update.is_none()) {
+                if iteration == 0 && relinearized == 1 {
+                    // One column of the predictor's matrix changed: u = E e_j (g'_new -
+                    // g'_old), z = A^-1 u.
+                    let (j, slope) = last;
+                    let u = e[j].map(|ec| -ec * (gd[j] - slope));
+                    update = Some((j, factors.solve(&u)));
+                } else {
                     let Some(f) = Factors::new(&e, &gd) else {
                         break;
                     };
@@ -308,14 +301,28 @@ fn residual<const P: usize>(
 ) -> f64 {
     for j in 0..P {
         (g[j], gd[j]) = laws[j].eval(w[j]);
-        res[j] = w[j] - w0[j];
     }
-    for (col, gc) in e.iter().zip(g.iter()) {
+    equation_residual(e, w, w0, g, res);
+    res.iter().fold(0.0f64, |m, r| m.max(r.abs()))
+}
+
+/// `w - w0 + E g` into `res`: the equation's residual with the forces `g`.
+#[inline(always)]
+fn equation_residual<const P: usize>(
+    e: &[[f64; P]; P],
+    w: &[f64; P],
+    w0: &[f64; P],
+    g: &[f64; P],
+    res: &mut [f64; P],
+) {
+    for ((r, a), b) in res.iter_mut().zip(w).zip(w0) {
+        *r = a - b;
+    }
+    for (col, gc) in e.iter().zip(g) {
         for (r, ec) in res.iter_mut().zip(col) {
             *r += ec * gc;
         }
     }
-    res.iter().fold(0.0f64, |m, r| m.max(r.abs()))
 }
 
 /// The factors of the Newton matrix `I + E diag(gd)`. E is positive semi-definite and `gd >=
