@@ -1362,6 +1362,23 @@ mod tests {
         assert_eq!(bits(&a.predictor), bits(&b.predictor));
     }
 
+    /// A predictor of neither the version 3 nor the version 2 length is rejected by name.
+    #[test]
+    fn a_predictor_of_another_length_is_rejected() {
+        let model = Model::default_model();
+        let mut s = Simulator::new(&model, SolverOptions::default()).unwrap();
+        s.initialize(2000.0, 60.0).unwrap();
+        s.step(60.0).unwrap();
+        let mut state = s.snapshot();
+        state.predictor.pop();
+        let mut other = Simulator::new(&model, SolverOptions::default()).unwrap();
+        let message = other.restore(&state).unwrap_err().to_string();
+        assert!(
+            message.contains("the Newton predictor does not fit the model"),
+            "{message}"
+        );
+    }
+
     /// The energy a switch's projection leaves out, by [`super::projection_loss`], against the
     /// difference of the two states' totals, for every neighbouring configuration of a driving
     /// state (its sign is not fixed here: the state is not in the neighbour's linear pieces).
