@@ -10,7 +10,7 @@
 
 use super::dense::{
     back_substitute, cholesky_in_place, forward_substitute, forward_substitute_rows,
-    inverse_from_factor, matvec, matvec_t, spd_inverse,
+    inverse_from_factor, matvec, matvec_sub, matvec_t, spd_inverse,
 };
 use super::measures::{MAX_SMOOTH, fixed_size};
 use super::{SolverKind, TransientError};
@@ -403,14 +403,15 @@ impl Operator {
     #[inline(always)]
     pub(crate) fn finish(&self, d: usize, g: &[f64], x: &mut [f64]) {
         let x = &mut x[..d];
-        let scale = if self.explicit { 1.0 } else { 0.5 * self.h };
-        for (col, &gj) in self.columns.chunks_exact(d).zip(g) {
-            let f = scale * gj;
-            for (v, c) in x.iter_mut().zip(col) {
-                *v -= c * f;
+        let p = g.len();
+        if self.explicit {
+            matvec_sub(&self.columns, d, p, g, x);
+        } else {
+            let mut scaled = [0.0; MAX_SMOOTH];
+            for (s, gj) in scaled.iter_mut().zip(g) {
+                *s = 0.5 * self.h * gj;
             }
-        }
-        if !self.explicit {
+            matvec_sub(&self.columns, d, p, &scaled[..p], x);
             back_substitute(&self.factor, d, x);
         }
     }

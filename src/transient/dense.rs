@@ -6,38 +6,64 @@
 /// overhead, not arithmetic, set the cost).
 #[inline(always)]
 pub(crate) fn matvec(a: &[f64], rows: usize, cols: usize, x: &[f64], out: &mut [f64]) {
+    blocked::<false>(a, rows, cols, x, out);
+}
+
+/// `out -= a x`, column by column (`out_i - a_i0 x_0 - a_i1 x_1 - ...` in that order, the
+/// rounding of the plain loop over the columns), blocked as [`matvec`].
+#[inline(always)]
+pub(crate) fn matvec_sub(a: &[f64], rows: usize, cols: usize, x: &[f64], out: &mut [f64]) {
+    blocked::<true>(a, rows, cols, x, out);
+}
+
+/// [`matvec`] (`SUBTRACT` false: the accumulators start at zero) or [`matvec_sub`] (they
+/// start at `out`).
+#[inline(always)]
+fn blocked<const SUBTRACT: bool>(a: &[f64], rows: usize, cols: usize, x: &[f64], out: &mut [f64]) {
     let a = &a[..rows * cols];
     let x = &x[..cols];
     let out = &mut out[..rows];
     let mut i = 0;
     while i + 16 <= rows {
-        out[i..i + 16].copy_from_slice(&row_block::<16>(a, rows, i, x));
+        row_block::<16, SUBTRACT>(a, rows, i, x, &mut out[i..i + 16]);
         i += 16;
     }
     if i + 8 <= rows {
-        out[i..i + 8].copy_from_slice(&row_block::<8>(a, rows, i, x));
+        row_block::<8, SUBTRACT>(a, rows, i, x, &mut out[i..i + 8]);
         i += 8;
     }
     if i + 4 <= rows {
-        out[i..i + 4].copy_from_slice(&row_block::<4>(a, rows, i, x));
+        row_block::<4, SUBTRACT>(a, rows, i, x, &mut out[i..i + 4]);
         i += 4;
     }
-    for (r, o) in out[i..].iter_mut().enumerate() {
-        *o = row_block::<1>(a, rows, i + r, x)[0];
+    while i < rows {
+        row_block::<1, SUBTRACT>(a, rows, i, x, &mut out[i..i + 1]);
+        i += 1;
     }
 }
 
-/// Rows `i..i + B` of `a x`.
+/// Rows `i..i + B` of `a x` into `out` (or subtracted from it).
 #[inline(always)]
-fn row_block<const B: usize>(a: &[f64], rows: usize, i: usize, x: &[f64]) -> [f64; B] {
-    let mut acc = [0.0f64; B];
+fn row_block<const B: usize, const SUBTRACT: bool>(
+    a: &[f64],
+    rows: usize,
+    i: usize,
+    x: &[f64],
+    out: &mut [f64],
+) {
+    let out: &mut [f64; B] = out.try_into().expect("a block of rows");
+    let mut acc = if SUBTRACT { *out } else { [0.0f64; B] };
     for (col, &xj) in a.chunks_exact(rows).zip(x) {
         let c: &[f64; B] = col[i..i + B].try_into().expect("a block of rows");
         for k in 0..B {
-            acc[k] += c[k] * xj;
+            if SUBTRACT {
+                acc[k] -= c[k] * xj;
+            } else {
+                acc[k] += c[k] * xj;
+            }
         }
     }
-    acc
+    *out = acc;
 }
 
 /// `out = a^T x` for a column-major `rows x cols` matrix.
