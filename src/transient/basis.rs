@@ -470,10 +470,13 @@ pub(crate) struct Basis {
     /// `[q; g; 1; torque]` it gives each measure with its static value and
     /// residual-flexibility terms.
     pub switch_rows: Vec<f64>,
+    /// The magnitudes of [`Basis::switch_rows`]' entries (the rounding bound of the measures
+    /// they give).
+    pub switch_rows_abs: Vec<f64>,
 }
 
 impl Basis {
-    /// Fills [`Basis::switch_rows`] for the couplings `switching`.
+    /// Fills [`Basis::switch_rows`] and its magnitudes for the couplings `switching`.
     pub(crate) fn pack_switching(&mut self, switching: &[usize]) {
         let (d, p) = (self.dim, self.smooth.len());
         let ns = padded_rows(switching.len());
@@ -488,7 +491,15 @@ impl Basis {
             rows[k + (d + p) * ns] = self.measure_static[ci];
             rows[k + (d + p + 1) * ns] = self.resid_input[ci];
         }
+        self.switch_rows_abs = rows.iter().map(|x| x.abs()).collect();
         self.switch_rows = rows;
+    }
+
+    /// Whether the crossing guard serves this basis: in modal coordinates most of them stand
+    /// still in steady drive (the full solver's physical coordinates all move with the
+    /// driveline's rotation, so the guard would never clear a step).
+    pub(crate) fn guards_crossings(&self) -> bool {
+        self.diagonal_stiffness
     }
 }
 
@@ -678,6 +689,7 @@ pub(crate) fn build(
                 highest_hz,
                 op: Operator::with_capacity(0, 0), // the filled operator below
                 switch_rows: Vec::new(),
+                switch_rows_abs: Vec::new(),
             };
             let mut op = Operator::with_capacity(d, p);
             op.fill(&basis, step, true, scratch)?;
@@ -764,6 +776,7 @@ pub(crate) fn build(
                 highest_hz,
                 op: Operator::with_capacity(0, 0), // the filled operator below
                 switch_rows: Vec::new(),
+                switch_rows_abs: Vec::new(),
             };
             let mut op = Operator::with_capacity(d, p);
             op.fill(&basis, step, true, scratch)?;

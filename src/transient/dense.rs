@@ -91,6 +91,49 @@ pub(crate) fn dot(a: &[f64], b: &[f64]) -> f64 {
     (s[0] + s[1]) + (s[2] + s[3]) + tail
 }
 
+/// `sum_i w_i |x_i - y_i|` (four partial sums, so that it vectorizes).
+#[inline(always)]
+pub(crate) fn weighted_distance(w: &[f64], x: &[f64], y: &[f64]) -> f64 {
+    let n = w.len().min(x.len()).min(y.len());
+    let (w, x, y) = (&w[..n], &x[..n], &y[..n]);
+    let mut s = [0.0f64; 4];
+    let (cw, cx, cy) = (w.chunks_exact(4), x.chunks_exact(4), y.chunks_exact(4));
+    let tail: f64 = (cw
+        .remainder()
+        .iter()
+        .zip(cx.remainder())
+        .zip(cy.remainder()))
+    .map(|((w, x), y)| w * (x - y).abs())
+    .sum();
+    for ((w, x), y) in cw.zip(cx).zip(cy) {
+        for k in 0..4 {
+            s[k] += w[k] * (x[k] - y[k]).abs();
+        }
+    }
+    (s[0] + s[1]) + (s[2] + s[3]) + tail
+}
+
+/// `max_i a_i s_i` of non-negative values (zero for empty slices; four partial maxima, so
+/// that it vectorizes).
+#[inline(always)]
+pub(crate) fn scaled_max(a: &[f64], s: &[f64]) -> f64 {
+    let n = a.len().min(s.len());
+    let (a, s) = (&a[..n], &s[..n]);
+    let mut m = [0.0f64; 4];
+    let (ca, cs) = (a.chunks_exact(4), s.chunks_exact(4));
+    let tail = (ca.remainder().iter().zip(cs.remainder())).fold(0.0f64, |m, (a, s)| {
+        let v = a * s;
+        if v > m { v } else { m }
+    });
+    for (a, s) in ca.zip(cs) {
+        for k in 0..4 {
+            let v = a[k] * s[k];
+            m[k] = if v > m[k] { v } else { m[k] };
+        }
+    }
+    m.into_iter().fold(tail, |m, v| if v > m { v } else { m })
+}
+
 /// Lower Cholesky factor `L` (`a = L L^T`) in place, in the lower triangle of the
 /// column-major `d x d` buffer `a` (the strict upper triangle is left as it was). Returns the
 /// failing pivot index when `a` is not positive definite.

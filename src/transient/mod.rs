@@ -34,7 +34,7 @@ use crate::assembly::{Assembly, AssemblyError, Coupling, LawSpec};
 use crate::laws::{self, Configuration, State};
 use crate::model::Model;
 use basis::{Basis, Operator, Retained, SmoothSource};
-use dense::{dot, matvec, matvec_t};
+use dense::{dot, matvec, matvec_t, scaled_max, weighted_distance};
 use std::collections::HashMap;
 
 /// Which integrator to use.
@@ -196,7 +196,40 @@ pub struct Simulator {
     predicting: bool,
     /// The widest instruction set of this processor (detected once, in [`Simulator::new`]).
     arch: pulp::Arch,
+    guard: CrossingGuard,
+    /// How many trial steps had their switching measures evaluated (the others were cleared
+    /// by the crossing guard).
+    measured_ends: u64,
 }
+
+/// Where the switching measures were last evaluated at the end of a committed step of the
+/// current basis (`x = [q; g; torque]`), and weights `w_j = max_k |R_kj| / m_k` from the
+/// measures' rows `R` and each measure's distance `m_k` from its state's bounds there, less
+/// the rounding of its evaluation. A trial step with `sum_j w_j |x_j - x_ref_j| < 1` moved
+/// every measure by less than its margin (`|R_k dx| <= m_k sum_j w_j |dx_j|`), so no coupling
+/// can have left its state and its measures need not be evaluated. The guard changes no
+/// number (a measure that the guard clears is inside its bounds also as evaluated), so it is
+/// not part of the simulator's state: a switch, initialization or restore only clears it.
+#[derive(Debug, Clone)]
+struct CrossingGuard {
+    valid: bool,
+    /// `[q; g; torque]` of the reference (the first `d + p + 1` values in use).
+    reference: Vec<f64>,
+    /// The weights of `reference`'s entries.
+    weights: Vec<f64>,
+    /// Steps cleared since the reference was made.
+    cleared: u32,
+    /// While measures sit near their bounds (a rattling mesh), a reference fails at the next
+    /// step and costs more than the evaluation it would save: after such a reference the
+    /// next `backoff` evaluations make none (`wait` counts them down; `backoff` doubles
+    /// while references clear nothing, up to [`GUARD_BACKOFF`], and is reset by one that
+    /// clears a step).
+    backoff: u32,
+    wait: u32,
+}
+
+/// The longest wait of the crossing guard between references that clear nothing.
+const GUARD_BACKOFF: u32 = 32;
 
 /// One [`Simulator::step`] for [`pulp::Arch::dispatch`]: the step's kernels, all inlined into
 /// it, are compiled for AVX2 where the processor has it (the same numbers: no contraction into
@@ -241,6 +274,8 @@ struct Workspace {
     /// `[q1; g1; 1; torque]` that gives them ([`Basis::switch_rows`]).
     ends: Vec<f64>,
     packed: Vec<f64>,
+    /// The rounding bounds of the switching measures (the crossing guard's margins).
+    magnitudes: Vec<f64>,
     energy1: EnergyBalance,
 }
 
@@ -335,7 +370,16 @@ impl Simulator {
             scratch: v(n * n),
             ends: v(basis::padded_rows(switching.len())),
             packed: v(n + p + 2),
+            magnitudes: v(basis::padded_rows(switching.len())),
             energy1: EnergyBalance::default(),
+        };
+        let guard = CrossingGuard {
+            valid: false,
+            reference: v(n + p + 1),
+            weights: v(n + p + 1),
+            cleared: 0,
+            backoff: 0,
+            wait: 0,
         };
         Ok(Simulator {
             assembly,
@@ -363,6 +407,8 @@ impl Simulator {
             predictor: v(3 * p),
             predicting: false,
             arch: pulp::Arch::new(),
+            guard,
+            measured_ends: 0,
         })
     }
 
@@ -559,6 +605,13 @@ impl Simulator {
         self.switches
     }
 
+    /// How many trial steps (and partial steps at crossings) had the measures of the
+    /// switching couplings evaluated at their end since the simulator was made; at the
+    /// others the crossing guard showed that no coupling could have left its state.
+    pub fn measured_ends(&self) -> u64 {
+        self.measured_ends
+    }
+
     /// Number of bases built and cached.
     pub fn basis_count(&self) -> usize {
         self.bases.len()
@@ -711,6 +764,7 @@ impl Simulator {
 
     /// Makes `cfg` the current configuration, building its basis on first use.
     fn enter(&mut self, cfg: &Configuration) -> Result<(), TransientError> {
+        self.guard.valid = false;
         self.current = match self.lookup.get(cfg) {
             Some(&i) => i,
             None => self.build(cfg)?,
@@ -993,6 +1047,10 @@ impl Simulator {
     /// to the trial state), with the step fraction of the crossing and the new state.
     #[inline(always)]
     fn first_crossing(&mut self, h: f64) -> Option<(usize, f64, State)> {
+        if self.guard_clears() {
+            return None;
+        }
+        self.measured_ends += 1;
         let b = &self.bases[self.current];
         let d = b.dim;
         let p = self.ws.g1.len();
@@ -1023,7 +1081,103 @@ impl Simulator {
                 best = Some((ci, s, laws::neighbour(b.config.states[ci], upward)));
             }
         }
+        if best.is_none() && b.guards_crossings() {
+            if self.guard.wait > 0 {
+                self.guard.wait -= 1;
+            } else {
+                self.reference_guard();
+            }
+        }
         best
+    }
+
+    /// Whether the crossing guard shows that every switching measure at the end of the trial
+    /// step is inside its state's bounds (as [`Simulator::first_crossing`] would evaluate it).
+    #[inline(always)]
+    fn guard_clears(&mut self) -> bool {
+        let guard = &self.guard;
+        if !guard.valid {
+            return false;
+        }
+        let d = self.bases[self.current].dim;
+        let p = self.ws.g1.len();
+        let (weights, reference) = (&guard.weights[..d + p + 1], &guard.reference[..d + p + 1]);
+        let total = weighted_distance(&weights[..d], &self.ws.q1[..d], &reference[..d])
+            + weighted_distance(&weights[d..d + p], &self.ws.g1, &reference[d..d + p])
+            + weights[d + p] * (self.torque - reference[d + p]).abs();
+        // The sum's own rounding (a relative (d + p + 2) epsilon, taken four times over).
+        let guard = &mut self.guard;
+        if total * (1.0 + rounding_factor(d + p)) < 1.0 {
+            guard.cleared += 1;
+            return true;
+        }
+        guard.valid = false;
+        if guard.cleared == 0 {
+            guard.backoff = (2 * guard.backoff + 1).min(GUARD_BACKOFF);
+            guard.wait = guard.backoff;
+        } else {
+            guard.backoff = 0;
+        }
+        false
+    }
+
+    /// Makes the trial step's end (about to be committed, its measures in `ws.ends`) the
+    /// crossing guard's reference.
+    fn reference_guard(&mut self) {
+        let b = &self.bases[self.current];
+        let d = b.dim;
+        let p = self.ws.g1.len();
+        let rows = basis::padded_rows(self.switching.len());
+        if rows == 0 {
+            return;
+        }
+        // Each measure's rounding: at most (d + p + 2) epsilon times the sum of the magnitudes
+        // of its terms (taken four times over; twice: for the measure here and the one the
+        // guarded step would compute).
+        let x = &mut self.ws.packed[..d + p + 2];
+        x.iter_mut().for_each(|v| *v = v.abs());
+        let magnitudes = &mut self.ws.magnitudes[..rows];
+        matvec(&b.switch_rows_abs, rows, d + p + 2, x, magnitudes);
+        let eps = rounding_factor(d + p);
+        let guard = &mut self.guard;
+        // The inverse margins (in place of the magnitudes; zero for padded rows and measures
+        // without a bound on the near side).
+        for (k, inverse) in magnitudes.iter_mut().enumerate() {
+            let Some(&ci) = self.switching.get(k) else {
+                *inverse = 0.0;
+                continue;
+            };
+            let (lo, hi) = b.bounds[ci];
+            let value = self.ws.ends[k];
+            let (room, edge) = if value - lo < hi - value {
+                (value - lo, lo)
+            } else {
+                (hi - value, hi)
+            };
+            let margin = room - eps * (2.0 * *inverse + value.abs() + edge.abs());
+            *inverse = if room == f64::INFINITY {
+                0.0
+            } else if margin > 0.0 {
+                1.0 / margin
+            } else {
+                // At its bound (or the measure is not a number): nothing is cleared.
+                guard.valid = false;
+                return;
+            };
+        }
+        // w_j = max_k |R_kj| / m_k over the columns of q, g and the torque (the constant's
+        // column is skipped).
+        let weights = &mut guard.weights[..d + p + 1];
+        let column = |j: usize| &b.switch_rows_abs[j * rows..(j + 1) * rows];
+        for (j, w) in weights[..d + p].iter_mut().enumerate() {
+            *w = scaled_max(column(j), magnitudes);
+        }
+        weights[d + p] = scaled_max(column(d + p + 1), magnitudes);
+        guard.reference[..d].copy_from_slice(&self.ws.q1[..d]);
+        guard.reference[d..d + p].copy_from_slice(&self.ws.g1);
+        guard.reference[d + p] = self.torque;
+        guard.valid = true;
+        guard.cleared = 0;
     }
 
     /// Changes one coupling's state, carrying the state to the new basis.
@@ -1188,6 +1342,12 @@ fn state_fits(law: &LawSpec, state: State) -> bool {
     }
 }
 
+/// Four times the relative rounding bound of a sum of `terms + 2` products (the switching
+/// measures: `d` coordinates, `p` smooth forces, the static value and the torque's term).
+fn rounding_factor(terms: usize) -> f64 {
+    4.0 * (terms + 2) as f64 * f64::EPSILON
+}
+
 /// First root in (0, 1] of the cubic Hermite interpolant with values `f0` (inside, the sign of
 /// the state's side), `f1` (outside) and end slopes `r0`, `r1` (already times the step).
 fn crossing(f0: f64, r0: f64, f1: f64, r1: f64) -> f64 {
@@ -1258,6 +1418,66 @@ mod tests {
         assert_eq!(bits(&baseline.q), bits(&dispatched.q));
         assert_eq!(bits(&baseline.v), bits(&dispatched.v));
         assert_eq!(bits(&baseline.g), bits(&dispatched.g));
+    }
+
+    /// The crossing guard changes no number: the main job's tip-in (a surge and its decay,
+    /// 112 crossings) and a rattling load, each 1.5 s, with and without the guard, end in the
+    /// same state bit for bit; and the guard clears most steps of the decaying surge and of
+    /// steady drive (it is not idle).
+    #[test]
+    fn the_crossing_guard_changes_no_number() {
+        let model = Model::default_model();
+        let tip_in = |t: f64| 6.2 + (80.0 - 6.2) * ((t - 0.2) / 0.1).clamp(0.0, 1.0);
+        let rattle = |t: f64| 60.0 + 20.0 * (2.0 * std::f64::consts::PI * 5.0 * t).sin();
+        let run = |torque: &dyn Fn(f64) -> f64, guarded: bool| {
+            let mut s = Simulator::new(&model, SolverOptions::default()).unwrap();
+            s.initialize(2000.0, torque(0.0)).unwrap();
+            if !guarded {
+                // No reference is ever made, so the guard clears nothing.
+                s.guard.wait = u32::MAX;
+            }
+            for k in 0..15_000 {
+                s.step(torque(k as f64 * 1e-4)).unwrap();
+            }
+            let measured = s.measured_ends();
+            (s.snapshot().to_bytes(), s.switches(), measured)
+        };
+        for (name, torque) in [
+            ("tip-in", &tip_in as &dyn Fn(f64) -> f64),
+            ("rattle", &rattle),
+        ] {
+            let (guarded, switches, measured) = run(torque, true);
+            let (plain, plain_switches, plain_measured) = run(torque, false);
+            assert_eq!(switches, plain_switches, "{name}: switches");
+            assert!(guarded == plain, "{name}: the states differ");
+            assert!(
+                plain_measured >= 15_000,
+                "{name}: every step measured without the guard"
+            );
+            assert!(switches > 50, "{name}: {switches} crossings");
+            if name == "tip-in" {
+                // 1.5 s: the ramp's crossings, then the surge decaying in one configuration.
+                assert!(
+                    measured < 15_000 / 4,
+                    "{name}: {measured} of 15000 steps measured"
+                );
+            }
+        }
+        // Steady drive: almost no step needs its measures evaluated.
+        let mut s = Simulator::new(&model, SolverOptions::default()).unwrap();
+        s.initialize(2000.0, 60.0).unwrap();
+        for _ in 0..10_000 {
+            s.step(60.0).unwrap();
+        }
+        let before = s.measured_ends();
+        for _ in 0..10_000 {
+            s.step(60.0).unwrap();
+        }
+        let measured = s.measured_ends() - before;
+        assert!(
+            measured < 100,
+            "steady drive: {measured} of 10000 steps measured"
+        );
     }
 
     /// The operators of a step, factored (a partial step's: `L` and `L^-1 B`) and explicit (the
