@@ -78,30 +78,56 @@ impl Smooth {
     /// A bound on `|g''|` over the rates between `a` and `b`: with it, the force at `w + dw`
     /// differs from its linearization at `w` by at most `bound dw² / 2` (Taylor's remainder; the
     /// aerodynamic term's `g''` jumps at rest but is bounded, and `g'` is Lipschitz with it).
-    #[inline(always)]
+    #[cfg(test)]
     pub(crate) fn curvature_bound(&self, a: f64, b: f64) -> f64 {
-        let (lo, hi) = if a.signum() == b.signum() {
-            (a.abs().min(b.abs()), a.abs().max(b.abs()))
-        } else {
-            (0.0, a.abs().max(b.abs()))
-        };
+        let c = self.curvature();
+        curvature_bound(c.scale, c.sigma, c.offset, a, b)
+    }
+
+    /// The coefficients of the law's curvature bound.
+    pub(crate) fn curvature(&self) -> Curvature {
         match *self {
             Smooth::Friction { amplitude, sigma }
             | Smooth::Drag {
                 amplitude,
                 smoothing: sigma,
-            } => (amplitude * sigma * sigma).abs() * atan_curvature_bound(sigma * lo, sigma * hi),
+            } => Curvature {
+                scale: (amplitude * sigma * sigma).abs(),
+                sigma,
+                offset: 0.0,
+            },
             Smooth::Road {
                 rolling,
                 aero,
                 smoothing,
-            } => {
-                (rolling * std::f64::consts::FRAC_2_PI * smoothing * smoothing).abs()
-                    * atan_curvature_bound(smoothing * lo, smoothing * hi)
-                    + 2.0 * aero.abs()
-            }
+            } => Curvature {
+                scale: (rolling * std::f64::consts::FRAC_2_PI * smoothing * smoothing).abs(),
+                sigma: smoothing,
+                offset: 2.0 * aero.abs(),
+            },
         }
     }
+}
+
+/// Every law's curvature bound in one form, `scale max|atan''(sigma w)| + offset` over the
+/// rates between two ends (the aerodynamic term's `|g''|` is the offset), so that the bounds
+/// of all the laws of a step are computed in one loop without a branch on the law.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct Curvature {
+    pub scale: f64,
+    pub sigma: f64,
+    pub offset: f64,
+}
+
+/// `scale max|atan''(sigma w)| + offset` over the rates `w` between `a` and `b`.
+#[inline(always)]
+pub(crate) fn curvature_bound(scale: f64, sigma: f64, offset: f64, a: f64, b: f64) -> f64 {
+    let (lo, hi) = if a.signum() == b.signum() {
+        (a.abs().min(b.abs()), a.abs().max(b.abs()))
+    } else {
+        (0.0, a.abs().max(b.abs()))
+    };
+    scale * atan_curvature_bound(sigma * lo, sigma * hi) + offset
 }
 
 /// The largest `|d²/dz² atan(z)| = 2|z| / (1 + z²)²` for `|z|` in `[lo, hi]` (`0 <= lo <= hi`):
@@ -448,6 +474,8 @@ pub(crate) struct Basis {
     /// Smooth terms: measure columns (d x p) and laws.
     pub nl: Vec<f64>,
     pub smooth: Vec<Smooth>,
+    /// The laws' curvature coefficients (in [`Basis::smooth`]'s order).
+    pub curvature: Vec<Curvature>,
     /// Measure columns of every coupling (d x couplings) and their value at `q = 0`.
     pub measure: Vec<f64>,
     pub measure_static: Vec<f64>,
@@ -579,6 +607,11 @@ pub(crate) fn build(
         .map(|(c, &st)| crate::laws::interval(&c.law, st))
         .collect();
 
+    let smooth: Vec<Smooth> = sources
+        .iter()
+        .map(|(s, _)| smooth_law(asm, *s, cfg))
+        .collect();
+    let curvature = smooth.iter().map(Smooth::curvature).collect();
     match kind {
         SolverKind::PseudoModal => {
             let count = retained
@@ -678,10 +711,8 @@ pub(crate) fn build(
                 minv_input: input.clone(),
                 input,
                 nl,
-                smooth: sources
-                    .iter()
-                    .map(|(s, _)| smooth_law(asm, *s, cfg))
-                    .collect(),
+                smooth,
+                curvature,
                 measure,
                 measure_static,
                 bounds,
@@ -765,10 +796,8 @@ pub(crate) fn build(
                 input: input_r,
                 minv_input,
                 nl,
-                smooth: sources
-                    .iter()
-                    .map(|(s, _)| smooth_law(asm, *s, cfg))
-                    .collect(),
+                smooth,
+                curvature,
                 measure,
                 measure_static: vec![0.0; nc],
                 bounds,

@@ -10,7 +10,7 @@
 //! inlined into the step; the next power of two above that, padded with zero forces, out of
 //! line), so that the small loops unroll and the matrices live on the stack.
 
-use super::basis::Smooth;
+use super::basis::{Curvature, Smooth, curvature_bound};
 
 /// Largest number of smooth forces a step can carry.
 pub(crate) const MAX_SMOOTH: usize = 64;
@@ -39,6 +39,8 @@ pub(crate) struct Equation<'a> {
     /// The largest magnitude in each column of `E`.
     pub e_column_max: &'a [f64],
     pub laws: &'a [Smooth],
+    /// The laws' curvature coefficients.
+    pub curvature: &'a [Curvature],
     pub w0: &'a [f64],
 }
 
@@ -127,6 +129,11 @@ fn fixed<const P: usize>(eq: &Equation, x: Unknowns) -> bool {
     w0[..p].copy_from_slice(eq.w0);
     let mut weights = [0.0; P];
     weights[..p].copy_from_slice(eq.e_column_max);
+    let mut curvature = Bounds::<P>::default();
+    for (j, c) in eq.curvature.iter().enumerate() {
+        (curvature.scale[j], curvature.sigma[j], curvature.offset[j]) =
+            (c.scale, c.sigma, c.offset);
+    }
     let scale = w0.iter().fold(1.0f64, |m, v| m.max(v.abs()));
     let tolerance = 1e-13 * scale;
     let mut g = [0.0; P];
@@ -159,7 +166,7 @@ fn fixed<const P: usize>(eq: &Equation, x: Unknowns) -> bool {
                         *dr -= zr * f;
                     }
                 }
-                let remainders = remainders(&weights, &laws, &wa, &delta);
+                let remainders = remainders(&weights, &curvature, &wa, &delta);
                 let bound: f64 = remainders.iter().sum();
                 if !bound.is_finite() {
                     break;
@@ -221,7 +228,7 @@ fn fixed<const P: usize>(eq: &Equation, x: Unknowns) -> bool {
         let Some(delta) = Factors::new(&e, &gd).map(|f| f.solve(&res)) else {
             break;
         };
-        if linearization_bound(&weights, &laws, &w, &delta).is_some_and(|b| b <= tolerance) {
+        if linearization_bound(&weights, &curvature, &w, &delta).is_some_and(|b| b <= tolerance) {
             // The Newton step solves the equation with the forces linearized at w; their
             // remainder at w + delta leaves a residual of at most the bound: accept it with
             // the linearized forces (the linearization stays the one at w).
@@ -256,18 +263,43 @@ fn fixed<const P: usize>(eq: &Equation, x: Unknowns) -> bool {
 /// over.
 const RELINEARIZATIONS: usize = 4;
 
+/// The laws' curvature coefficients ([`Curvature`]) by coefficient, padded with zeros (a
+/// zero bound).
+struct Bounds<const P: usize> {
+    scale: [f64; P],
+    sigma: [f64; P],
+    offset: [f64; P],
+}
+
+impl<const P: usize> Default for Bounds<P> {
+    fn default() -> Self {
+        Bounds {
+            scale: [0.0; P],
+            sigma: [0.0; P],
+            offset: [0.0; P],
+        }
+    }
+}
+
 /// The terms of [`linearization_bound`], one per law: `max_i |E_ij| M_j delta_j² / 2`.
 #[inline(always)]
 fn remainders<const P: usize>(
     weights: &[f64; P],
-    laws: &[Smooth; P],
+    curvature: &Bounds<P>,
     w: &[f64; P],
     delta: &[f64; P],
 ) -> [f64; P] {
     let mut out = [0.0; P];
     for j in 0..P {
-        out[j] =
-            weights[j] * 0.5 * laws[j].curvature_bound(w[j], w[j] + delta[j]) * delta[j] * delta[j];
+        let (a, b) = (w[j], w[j] + delta[j]);
+        let m = curvature_bound(
+            curvature.scale[j],
+            curvature.sigma[j],
+            curvature.offset[j],
+            a,
+            b,
+        );
+        out[j] = weights[j] * 0.5 * m * delta[j] * delta[j];
     }
     out
 }
@@ -279,11 +311,11 @@ fn remainders<const P: usize>(
 #[inline(always)]
 fn linearization_bound<const P: usize>(
     weights: &[f64; P],
-    laws: &[Smooth; P],
+    curvature: &Bounds<P>,
     w: &[f64; P],
     delta: &[f64; P],
 ) -> Option<f64> {
-    let bound: f64 = remainders(weights, laws, w, delta).iter().sum();
+    let bound: f64 = remainders(weights, curvature, w, delta).iter().sum();
     bound.is_finite().then_some(bound)
 }
 
@@ -428,6 +460,7 @@ mod tests {
             e: &E,
             e_column_max: &[0.02, 0.5, 0.01],
             laws: &LAWS,
+            curvature: &LAWS.map(|l| l.curvature()),
             w0: &w0,
         };
         let x = Unknowns {

@@ -989,6 +989,7 @@ impl Simulator {
                 e: &op.e[..p * p],
                 e_column_max: &op.e_column_max[..p],
                 laws: &b.smooth,
+                curvature: &b.curvature,
                 w0: &ws.lin[d..d + p],
             };
             let unknowns = measures::Unknowns {
