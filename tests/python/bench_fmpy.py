@@ -3,12 +3,17 @@ torque input, doStep of 1 ms, get 8 outputs) at the operating points of benches/
 (1) 60 N.m mean with a 5 Hz swing of +-20 N.m, a fresh instance every 1000 steps (not timed);
 (2) the main job's tip-in, 6.2 N.m raised to 80 N.m between 0.2 and 0.3 s, its first 3 s, a
 fresh instance every 3000 steps; (3) steady drive at a constant 60 N.m (no crossings), 3000
-steps. fmpy's own overhead is each time minus the FMU's doStep cost of the same case that
-`cargo bench --bench fmu` measures (three estimates of the same overhead).
+steps; (4) fmpy's own master, simulate_fmu, on the steady case (an input table, 8 outputs
+recorded). fmpy's own overhead is each time minus the FMU's doStep cost of the same case that
+`cargo bench --bench fmu` measures (three estimates of the minimal loop's overhead, one of
+simulate_fmu's).
 Usage: python bench_fmpy.py [REPEATS]"""
 import math
 import sys
 import time
+
+import fmpy
+import numpy as np
 
 from conftest import FMU2
 from helpers import Fmu2
@@ -46,8 +51,30 @@ def steady(k):
     return 60.0
 
 
+def median_simulate(steps, repeats):
+    """fmpy's own master: simulate_fmu with the steady 60 N.m as an input table, 1 ms
+    communication step, 8 outputs recorded; per step, the difference of a run of `steps` and
+    a run of one step over `steps - 1` (instantiation, initialization and the results' set-up
+    excluded; extraction and model description reading outside the timing)."""
+    md = fmpy.read_model_description(str(FMU2))
+    unzipdir = fmpy.extract(str(FMU2))
+    outputs = [v.name for v in md.modelVariables if v.name.endswith(".speed")][:8]
+    table = np.array([(0.0, 60.0), (10.0, 60.0)], dtype=[("time", float), ("engine_torque", float)])
+    def run(n):
+        t0 = time.perf_counter()
+        fmpy.simulate_fmu(unzipdir, model_description=md, stop_time=n * 1e-3,
+                          output_interval=1e-3, input=table, output=outputs,
+                          start_values={"initial_rpm": 2000.0})
+        return time.perf_counter() - t0
+
+    samples = sorted((run(steps) - run(1)) / (steps - 1) for _ in range(repeats))
+    return samples[len(samples) // 2]
+
+
 repeats = int(sys.argv[1]) if len(sys.argv) > 1 else 7
 cases = [("rattle", rattle, CYCLE), ("tip-in", tip_in, 3000), ("steady", steady, 3000)]
 for name, torque, steps in cases:
     t = median_step(torque, steps, repeats)
     print(f"fmpy setReal + doStep + getReal(8), {name}: median {t * 1e6:.1f} us per step")
+t = median_simulate(3000, repeats)
+print(f"fmpy simulate_fmu (input table, 8 outputs), steady: median {t * 1e6:.1f} us per step")
