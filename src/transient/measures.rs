@@ -264,7 +264,8 @@ fn fixed<const P: usize>(eq: &Equation, x: Unknowns) -> bool {
 const RELINEARIZATIONS: usize = 4;
 
 /// The laws' curvature coefficients ([`Curvature`]) by coefficient, padded with zeros (a
-/// zero bound).
+/// zero bound): the loop over the laws then vectorizes (with an array of [`Curvature`] the
+/// tip-in's steps take 5 % more instructions).
 struct Bounds<const P: usize> {
     scale: [f64; P],
     sigma: [f64; P],
