@@ -217,19 +217,28 @@ struct CrossingGuard {
     reference: Vec<f64>,
     /// The weights of `reference`'s entries.
     weights: Vec<f64>,
-    /// Steps cleared since the reference was made.
-    cleared: u32,
+    /// Whether the reference cleared a step.
+    cleared: bool,
     /// While measures sit near their bounds (a rattling mesh), a reference fails at the next
-    /// step and costs more than the evaluation it would save: after such a reference the
-    /// next `backoff` evaluations make none (`wait` counts them down; `backoff` doubles
-    /// while references clear nothing, up to [`GUARD_BACKOFF`], and is reset by one that
-    /// clears a step).
+    /// step (or cannot be made: a measure at its bound) and costs more than the evaluation it
+    /// would save: after such a reference the next `backoff` evaluations make none (`wait`
+    /// counts them down; `backoff` doubles while references clear nothing, up to
+    /// [`GUARD_BACKOFF`], and is reset by one that clears a step).
     backoff: u32,
     wait: u32,
 }
 
 /// The longest wait of the crossing guard between references that clear nothing.
 const GUARD_BACKOFF: u32 = 32;
+
+impl CrossingGuard {
+    /// Waits longer before the next reference (the last one cleared nothing, or none could be
+    /// made).
+    fn back_off(&mut self) {
+        self.backoff = (2 * self.backoff + 1).min(GUARD_BACKOFF);
+        self.wait = self.backoff;
+    }
+}
 
 /// One [`Simulator::step`] for [`pulp::Arch::dispatch`]: the step's kernels, all inlined into
 /// it, are compiled for AVX2 where the processor has it (the same numbers: no contraction into
@@ -377,7 +386,7 @@ impl Simulator {
             valid: false,
             reference: v(n + p + 1),
             weights: v(n + p + 1),
-            cleared: 0,
+            cleared: false,
             backoff: 0,
             wait: 0,
         };
@@ -425,6 +434,7 @@ impl Simulator {
         self.mode_damping = ratios.to_vec();
         self.bases.clear();
         self.lookup.clear();
+        self.guard.valid = false;
         self.initialized = false;
         Ok(())
     }
@@ -605,9 +615,10 @@ impl Simulator {
         self.switches
     }
 
-    /// How many trial steps (and partial steps at crossings) had the measures of the
-    /// switching couplings evaluated at their end since the simulator was made; at the
-    /// others the crossing guard showed that no coupling could have left its state.
+    /// How many trial steps (the internal steps, and the rest of a step after a switch) had
+    /// the measures of the switching couplings evaluated at their end since the simulator was
+    /// made; at the others the crossing guard showed that no coupling could have left its
+    /// state.
     pub fn measured_ends(&self) -> u64 {
         self.measured_ends
     }
@@ -1109,15 +1120,14 @@ impl Simulator {
         // The sum's own rounding (a relative (d + p + 2) epsilon, taken four times over).
         let guard = &mut self.guard;
         if total * (1.0 + rounding_factor(d + p)) < 1.0 {
-            guard.cleared += 1;
+            guard.cleared = true;
             return true;
         }
         guard.valid = false;
-        if guard.cleared == 0 {
-            guard.backoff = (2 * guard.backoff + 1).min(GUARD_BACKOFF);
-            guard.wait = guard.backoff;
-        } else {
+        if guard.cleared {
             guard.backoff = 0;
+        } else {
+            guard.back_off();
         }
         false
     }
@@ -1156,13 +1166,14 @@ impl Simulator {
                 (hi - value, hi)
             };
             let margin = room - eps * (2.0 * *inverse + value.abs() + edge.abs());
-            *inverse = if room == f64::INFINITY {
+            *inverse = if edge.is_infinite() && room > 0.0 {
                 0.0
-            } else if margin > 0.0 {
+            } else if margin > 0.0 && margin.is_finite() {
                 1.0 / margin
             } else {
-                // At its bound (or the measure is not a number): nothing is cleared.
-                guard.valid = false;
+                // At its bound (or the measure is not a number): no reference (the guard
+                // stays invalid), and one as useless as a reference that clears nothing.
+                guard.back_off();
                 return;
             };
         }
@@ -1178,7 +1189,7 @@ impl Simulator {
         guard.reference[d..d + p].copy_from_slice(&self.ws.g1);
         guard.reference[d + p] = self.torque;
         guard.valid = true;
-        guard.cleared = 0;
+        guard.cleared = false;
     }
 
     /// Changes one coupling's state, carrying the state to the new basis.
