@@ -75,16 +75,7 @@ impl Smooth {
         }
     }
 
-    /// A bound on `|g''|` over the rates between `a` and `b`: with it, the force at `w + dw`
-    /// differs from its linearization at `w` by at most `bound dw² / 2` (Taylor's remainder; the
-    /// aerodynamic term's `g''` jumps at rest but is bounded, and `g'` is Lipschitz with it).
-    #[cfg(test)]
-    pub(crate) fn curvature_bound(&self, a: f64, b: f64) -> f64 {
-        let c = self.curvature();
-        curvature_bound(c.scale, c.sigma, c.offset, a, b)
-    }
-
-    /// The coefficients of the law's curvature bound.
+    /// The coefficients of the law's curvature bound ([`curvature_bound`]).
     pub(crate) fn curvature(&self) -> Curvature {
         match *self {
             Smooth::Friction { amplitude, sigma }
@@ -119,7 +110,10 @@ pub(crate) struct Curvature {
     pub offset: f64,
 }
 
-/// `scale max|atan''(sigma w)| + offset` over the rates `w` between `a` and `b`.
+/// `scale max|atan''(sigma w)| + offset` over the rates `w` between `a` and `b`: a bound on
+/// `|g''|` there, so that the force at `w + dw` differs from its linearization at `w` by at
+/// most `bound dw² / 2` (Taylor's remainder; the aerodynamic term's `g''` jumps at rest but is
+/// bounded, and `g'` is Lipschitz with it).
 #[inline(always)]
 pub(crate) fn curvature_bound(scale: f64, sigma: f64, offset: f64, a: f64, b: f64) -> f64 {
     let (lo, hi) = if a.signum() == b.signum() {
@@ -499,7 +493,7 @@ pub(crate) struct Basis {
     /// residual-flexibility terms.
     pub switch_rows: Vec<f64>,
     /// The magnitudes of [`Basis::switch_rows`]' entries (the rounding bound of the measures
-    /// they give).
+    /// they give; for the crossing guard, empty where it does not serve).
     pub switch_rows_abs: Vec<f64>,
 }
 
@@ -519,7 +513,11 @@ impl Basis {
             rows[k + (d + p) * ns] = self.measure_static[ci];
             rows[k + (d + p + 1) * ns] = self.resid_input[ci];
         }
-        self.switch_rows_abs = rows.iter().map(|x| x.abs()).collect();
+        self.switch_rows_abs = if self.guards_crossings() {
+            rows.iter().map(|x| x.abs()).collect()
+        } else {
+            Vec::new()
+        };
         self.switch_rows = rows;
     }
 
@@ -943,7 +941,8 @@ mod tests {
         ];
         for law in &laws {
             for &(a, b) in &intervals {
-                let bound = law.curvature_bound(a, b);
+                let c = law.curvature();
+                let bound = super::curvature_bound(c.scale, c.sigma, c.offset, a, b);
                 let (lo, hi) = (a.min(b), a.max(b));
                 let mut sampled = 0.0f64;
                 for k in 0..=20_000 {

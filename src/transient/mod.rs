@@ -283,7 +283,8 @@ struct Workspace {
     /// `[q1; g1; 1; torque]` that gives them ([`Basis::switch_rows`]).
     ends: Vec<f64>,
     packed: Vec<f64>,
-    /// The rounding bounds of the switching measures (the crossing guard's margins).
+    /// The rounding bounds of the switching measures, then the inverses of the crossing
+    /// guard's margins (per switching coupling).
     magnitudes: Vec<f64>,
     energy1: EnergyBalance,
 }
