@@ -298,7 +298,8 @@ pub(crate) struct Operator {
     pub sinv: Vec<f64>,
     /// True for the explicit form.
     pub explicit: bool,
-    /// `h/2 S^-1 B` (explicit) or `L^-1 B` (factored), `d x p`.
+    /// `h/2 S^-1 B` (explicit, its rows padded with zeros to [`padded_rows`]`(d)`) or `L^-1 B`
+    /// (factored, `d x p`).
     pub columns: Vec<f64>,
     /// Workspace of [`Operator::fill`]: `L^-1 B` by rows, `d x fixed_size(p)`.
     rows: Vec<f64>,
@@ -316,7 +317,7 @@ impl Operator {
             factor: vec![0.0; d * d],
             sinv: vec![0.0; padded_rows(d + p) * d],
             explicit: false,
-            columns: vec![0.0; d * p],
+            columns: vec![0.0; padded_rows(d) * p],
             rows: vec![0.0; d * fixed_size(p)],
             e: vec![0.0; p * p],
             e_column_max: vec![0.0; p],
@@ -398,6 +399,13 @@ impl Operator {
             for (i, src) in inv.chunks_exact(d).enumerate() {
                 self.sinv[i * rows..i * rows + d].copy_from_slice(src);
             }
+            // The columns' rows padded (from the last column, so that none is overwritten
+            // before it moved).
+            let dp = padded_rows(d);
+            for j in (0..p).rev() {
+                self.columns.copy_within(j * d..(j + 1) * d, j * dp);
+                self.columns[j * dp + d..(j + 1) * dp].fill(0.0);
+            }
         }
         self.h = h;
         Ok(())
@@ -419,14 +427,16 @@ impl Operator {
     }
 
     /// The end velocity from the linear part `x` (`out[..d]` of [`Operator::linear`], in
-    /// place) and the smooth forces `g` of the step.
+    /// place) and the smooth forces `g` of the step. `x` holds [`padded_rows`]`(d)` values
+    /// (those beyond `d` are left as they are).
     #[inline(always)]
     pub(crate) fn finish(&self, d: usize, g: &[f64], x: &mut [f64]) {
-        let x = &mut x[..d];
         let p = g.len();
         if self.explicit {
-            matvec_sub(&self.columns, d, p, g, x);
+            let dp = padded_rows(d);
+            matvec_sub(&self.columns[..dp * p], dp, p, g, &mut x[..dp]);
         } else {
+            let x = &mut x[..d];
             let mut scaled = [0.0; MAX_SMOOTH];
             for (s, gj) in scaled.iter_mut().zip(g) {
                 *s = 0.5 * self.h * gj;

@@ -1,9 +1,9 @@
 //! Small dense kernels on column-major `d x d` buffers, for the time loop: they work in place on
 //! preallocated storage, so a time step never allocates.
 
-/// `out = a x` for a column-major `rows x cols` matrix: blocks of 16 (then 8, 4) rows
-/// accumulated in registers over all columns (the matrices are small, so loads and loop
-/// overhead, not arithmetic, set the cost).
+/// `out = a x` for a column-major `rows x cols` matrix: up to 32 rows in one block
+/// accumulated in registers over all columns (taller matrices in blocks of 16, then 8, 4, 1
+/// rows; the matrices are small, so loads and loop overhead, not arithmetic, set the cost).
 #[inline(always)]
 pub(crate) fn matvec(a: &[f64], rows: usize, cols: usize, x: &[f64], out: &mut [f64]) {
     blocked::<false>(a, rows, cols, x, out);
@@ -23,6 +23,17 @@ fn blocked<const SUBTRACT: bool>(a: &[f64], rows: usize, cols: usize, x: &[f64],
     let a = &a[..rows * cols];
     let x = &x[..cols];
     let out = &mut out[..rows];
+    // One pass over the columns for the step's matrices (one instance per row count: each
+    // row's sum runs over the columns in the same order whatever the block).
+    macro_rules! whole {
+        ($($b:literal)*) => {
+            match rows {
+                $($b => return row_block::<$b, SUBTRACT>(a, rows, 0, x, out),)*
+                _ => {}
+            }
+        };
+    }
+    whole!(4 8 12 16 20 24 28 32);
     let mut i = 0;
     while i + 16 <= rows {
         row_block::<16, SUBTRACT>(a, rows, i, x, &mut out[i..i + 16]);

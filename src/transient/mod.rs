@@ -364,7 +364,8 @@ impl Simulator {
         let v = |len: usize| vec![0.0; len];
         let ws = Workspace {
             q1: v(n),
-            v1: v(n),
+            // Rows padded as the explicit operator's columns ([`basis::Operator::finish`]).
+            v1: v(basis::padded_rows(n)),
             a1: v(n),
             g1: v(p),
             vp: v(n),
@@ -405,7 +406,7 @@ impl Simulator {
             steps: 0,
             torque: 0.0,
             q: v(n),
-            v: v(n),
+            v: v(basis::padded_rows(n)), // swapped with `ws.v1`
             a: v(n),
             g: v(p),
             ws,
@@ -1541,7 +1542,7 @@ mod tests {
                 }
             }
             let r: Vec<f64> = (0..d).map(|i| (i as f64 * 0.3).cos()).collect();
-            let mut out = vec![0.0; d + p];
+            let mut out = vec![0.0; super::basis::padded_rows(d + p)];
             op.linear(d, p, &r, &mut out);
             let mut exact = vec![0.0; d];
             super::dense::matvec(&inv, d, d, &r, &mut exact);
