@@ -12,6 +12,11 @@
 
 use super::basis::{Curvature, Smooth, curvature_bound};
 
+/// Length of the Newton predictor in multiples of `p`: `[w_a; g'(w_a); g(w_a); w_k; w_k-1]`,
+/// the rates where the laws were last evaluated, their slopes and forces there, and the last
+/// two steps' solutions (see [`Unknowns::write`]).
+pub(crate) const PREDICTOR: usize = 5;
+
 /// Largest number of smooth forces a step can carry.
 pub(crate) const MAX_SMOOTH: usize = 64;
 
@@ -45,10 +50,9 @@ pub(crate) struct Equation<'a> {
 }
 
 /// Where the iteration starts and what it returns. On entry `g` holds the forces of the last
-/// step and `predictor` either nothing or the linearization they came from, `[w_a; g'(w_a);
-/// g(w_a)]` (the rates where the laws were last evaluated, their slopes and forces there). On
-/// return `g` holds the solution's forces and `linearization` the `3 p` values of the
-/// linearization they belong to, the predictor of the next step.
+/// step and `predictor` either nothing or the [`PREDICTOR`]` p` values the last step returned
+/// (the linearization its forces came from and its rates). On return `g` holds the solution's
+/// forces and `linearization` the predictor of the next step.
 pub(crate) struct Unknowns<'a> {
     pub predictor: &'a [f64],
     pub g: &'a mut [f64],
@@ -56,30 +60,47 @@ pub(crate) struct Unknowns<'a> {
 }
 
 impl Unknowns<'_> {
-    /// Writes the forces `g` and the linearization `(w_a, g'(w_a), g(w_a))` they belong to.
+    /// Writes the forces `g`, the linearization `(w_a, g'(w_a), g(w_a))` they belong to and
+    /// the rates: the solution `w_k`, and as `w_k-1` the last step's solution for the laws
+    /// that `moved` (linearized anew in this step), `w_k` again for the others (so that a law
+    /// at rest is not extrapolated: [`fixed`]).
     #[inline(always)]
     fn write<const P: usize>(
         self,
         g: &[f64; P],
-        point: &[f64; P],
-        slopes: &[f64; P],
-        forces: &[f64; P],
+        (point, slopes, forces): (&[f64; P], &[f64; P], &[f64; P]),
+        solution: &[f64; P],
+        moved: &[bool; P],
     ) {
         let p = self.g.len();
         self.g.copy_from_slice(&g[..p]);
         let (w, rest) = self.linearization.split_at_mut(p);
-        let (gd, ga) = rest.split_at_mut(p);
+        let (gd, rest) = rest.split_at_mut(p);
+        let (ga, rest) = rest.split_at_mut(p);
+        let (last, previous) = rest.split_at_mut(p);
         w.copy_from_slice(&point[..p]);
         gd.copy_from_slice(&slopes[..p]);
         ga.copy_from_slice(&forces[..p]);
+        last.copy_from_slice(&solution[..p]);
+        let before = if self.predictor.len() == PREDICTOR * p {
+            &self.predictor[3 * p..4 * p]
+        } else {
+            &solution[..p]
+        };
+        for j in 0..p {
+            previous[j] = if moved[j] { before[j] } else { solution[j] };
+        }
     }
 }
 
 /// Solves the equation to `1e-13` of the rates' scale (accepting `1e-9` when Newton stalls
 /// at rounding level); false when it does not get there.
 ///
-/// With a predictor, the equation is first solved with the forces linearized at its point
-/// `w_a` (one elimination): when Taylor's remainder bound over `[w_a, w]` keeps that
+/// With a predictor, the laws whose rate moved in the last step and whose linearization would
+/// not cover the rate extrapolated from the last two steps (`2 w_k - w_k-1`) are first
+/// linearized there (in a steady acceleration, the clutch friction: so that its
+/// linearization is not left a step behind). The equation is then solved with the forces
+/// linearized at the predictor's points `w_a` (one elimination): when Taylor's remainder bound over `[w_a, w]` keeps that
 /// solution's residual with the exact laws within the tolerance, it is the step's, with the
 /// linearized forces and the same linearization (no evaluation of the laws: in steady drive
 /// most steps end here). Otherwise the laws whose remainder takes more than their share of
@@ -144,13 +165,35 @@ fn fixed<const P: usize>(eq: &Equation, x: Unknowns) -> bool {
     // g_last.
     let mut w = w0;
     let mut started = false;
-    if x.predictor.len() == 3 * p {
+    if x.predictor.len() == PREDICTOR * p {
         let (point, rest) = x.predictor.split_at(p);
-        let (slopes, forces) = rest.split_at(p);
+        let (slopes, rest) = rest.split_at(p);
+        let (forces, rest) = rest.split_at(p);
+        let (last, previous) = rest.split_at(p);
         let (mut wa, mut ga) = ([0.0; P], [0.0; P]);
         wa[..p].copy_from_slice(point);
         gd[..p].copy_from_slice(slopes);
         ga[..p].copy_from_slice(forces);
+        let mut moved = [false; P];
+        if last != previous {
+            let share = tolerance / P as f64;
+            let (mut predicted, mut before) = ([0.0; P], [0.0; P]);
+            predicted[..p].copy_from_slice(last);
+            before[..p].copy_from_slice(previous);
+            let mut change = [0.0; P];
+            for j in 0..P {
+                predicted[j] += predicted[j] - before[j];
+                change[j] = predicted[j] - wa[j];
+            }
+            let ahead = remainders(&weights, &curvature, &wa, &change);
+            for j in 0..p {
+                if ahead[j] > share {
+                    moved[j] = true;
+                    wa[j] = predicted[j];
+                    (ga[j], gd[j]) = laws[j].eval(predicted[j]);
+                }
+            }
+        }
         if let Some(mut factors) = Factors::new(&e, &gd) {
             // A rank-one change of the factored matrix: column `j` plus `u`, and `z = A^-1 u`
             // (Sherman-Morrison: the solution is `x - z x_j / (1 + z_j)`).
@@ -179,7 +222,7 @@ fn fixed<const P: usize>(eq: &Equation, x: Unknowns) -> bool {
                     for j in 0..P {
                         g[j] = ga[j] + gd[j] * delta[j];
                     }
-                    x.write(&g, &wa, &gd, &ga);
+                    x.write(&g, (&wa, &gd, &ga), &w, &moved);
                     return true;
                 }
                 // The laws whose remainder takes more than their share of the tolerance are
@@ -190,6 +233,7 @@ fn fixed<const P: usize>(eq: &Equation, x: Unknowns) -> bool {
                 for j in 0..P {
                     if remainders[j] > share {
                         relinearized += 1;
+                        moved[j] = true;
                         last = (j, gd[j]);
                         wa[j] = w[j];
                         (ga[j], gd[j]) = laws[j].eval(w[j]);
@@ -233,10 +277,12 @@ fn fixed<const P: usize>(eq: &Equation, x: Unknowns) -> bool {
             // remainder at w + delta leaves a residual of at most the bound: accept it with
             // the linearized forces (the linearization stays the one at w).
             let mut solved = g;
+            let mut end = w;
             for j in 0..P {
                 solved[j] += gd[j] * delta[j];
+                end[j] += delta[j];
             }
-            x.write(&solved, &w, &gd, &g);
+            x.write(&solved, (&w, &gd, &g), &end, &[true; P]);
             return true;
         }
         // Halve the step until the residual decreases (at most 30 times).
@@ -255,7 +301,7 @@ fn fixed<const P: usize>(eq: &Equation, x: Unknowns) -> bool {
             lambda *= 0.5;
         }
     }
-    x.write(&g, &w, &gd, &g);
+    x.write(&g, (&w, &gd, &g), &w, &[true; P]);
     converged || norm <= 1e-9 * scale
 }
 
@@ -455,8 +501,8 @@ mod tests {
         g: [f64; 3],
         predictor: &[f64],
         padded: bool,
-    ) -> ([f64; 3], [f64; 3], [f64; 9]) {
-        let (mut g, mut linearization) = (g, [0.0; 9]);
+    ) -> ([f64; 3], [f64; 3], [f64; 15]) {
+        let (mut g, mut linearization) = (g, [0.0; 15]);
         let eq = Equation {
             e: &E,
             e_column_max: &[0.02, 0.5, 0.01],
@@ -481,7 +527,7 @@ mod tests {
     /// Checks `w` against the root of each measure's equation found by bisection (monotone
     /// in w), the equation with the exact laws to the tolerance, and the forces against the
     /// returned linearization at `w`.
-    fn check(w0: [f64; 3], (w, g, lin): ([f64; 3], [f64; 3], [f64; 9])) {
+    fn check(w0: [f64; 3], (w, g, lin): ([f64; 3], [f64; 3], [f64; 15])) {
         let tolerance = 1e-13 * w0.iter().fold(1.0f64, |m, v| m.max(v.abs()));
         for j in 0..3 {
             let f = |v: f64| v + E[j * 4] * LAWS[j].eval(v).0 - w0[j];
@@ -528,13 +574,29 @@ mod tests {
     #[test]
     fn the_predictor_solves_small_changes_without_evaluating_the_laws() {
         let w0 = [0.3, -0.02, 25.0];
-        let (_, g, lin) = run(w0, [0.0; 3], &[], false);
+        let (w, g, lin) = run(w0, [0.0; 3], &[], false);
+        let close = |a: &[f64], b: &[f64]| {
+            a.iter()
+                .zip(b)
+                .all(|(x, y)| (x - y).abs() <= 1e-14 * (1.0 + y.abs()))
+        };
+        assert!(close(&lin[9..12], &w), "the solution is the last rate");
         let near = [0.3 + 1e-9, -0.02 - 1e-10, 25.0 + 1e-8];
         let solved = run(near, g, &lin, false);
-        assert_eq!(solved.2, lin, "the linearization was kept");
+        assert_eq!(solved.2[..9], lin[..9], "the linearization was kept");
+        assert!(
+            close(&solved.2[9..12], &solved.0),
+            "the solution is the last rate"
+        );
+        assert_eq!(
+            solved.2[12..],
+            solved.2[9..12],
+            "no law moved: the rates are at rest"
+        );
         check(near, solved);
         // A change the friction's linearization does not cover (its slope varies fast near
-        // zero rate): that law alone is linearized again, the others keep their points.
+        // zero rate): that law alone is linearized again, the others keep their points; its
+        // last two rates are the two steps' solutions.
         let friction = [0.25, -0.02, 25.0];
         let solved = run(friction, g, &lin, false);
         assert_ne!(solved.2[0], lin[0], "the friction was evaluated again");
@@ -543,10 +605,45 @@ mod tests {
             lin[1..3],
             "the other laws kept their points"
         );
+        assert_eq!(solved.2[12], lin[9], "the friction's rate before");
+        assert_eq!(solved.2[13..], solved.2[10..12], "the others at rest");
         check(friction, solved);
         let far = [0.25, 0.03, 26.0];
         let solved = run(far, g, &lin, false);
-        assert_ne!(solved.2, lin, "the laws were evaluated again");
+        assert_ne!(solved.2[..9], lin[..9], "the laws were evaluated again");
         check(far, solved);
+    }
+
+    /// A law whose rate moved is linearized ahead, at the rate extrapolated from its last two
+    /// (`2 w_k - w_k-1`): when the next solution is there, the step ends with that
+    /// linearization (the predictor's first elimination), to the tolerance with the exact
+    /// laws; a law at rest keeps its point.
+    #[test]
+    fn a_moving_law_is_linearized_at_its_extrapolated_rate() {
+        let w0 = [0.3, -0.02, 25.0];
+        let (_, g, first) = run(w0, [0.0; 3], &[], false);
+        let moved = [0.25, -0.02, 25.0];
+        let (_, g, lin) = run(moved, g, &first, false);
+        assert_eq!(lin[12], first[9], "the friction moved");
+        // The rates of a step whose solution is the extrapolated one.
+        let ahead = lin[9] + (lin[9] - lin[12]);
+        let target = [
+            ahead + E[0] * LAWS[0].eval(ahead).0,
+            moved[1] + 1e-10,
+            moved[2],
+        ];
+        let solved = run(target, g, &lin, false);
+        assert_eq!(solved.2[0], ahead, "the friction linearized ahead");
+        assert_eq!(solved.2[1..3], lin[1..3], "the others kept their points");
+        assert!(
+            (solved.0[0] - ahead).abs() <= 1e-12,
+            "{} vs {ahead}",
+            solved.0[0]
+        );
+        assert_eq!(
+            solved.2[12], lin[9],
+            "it moved: the rate before is the last step's"
+        );
+        check(target, solved);
     }
 }

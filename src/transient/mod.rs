@@ -188,9 +188,10 @@ pub struct Simulator {
     energy: EnergyBalance,
     /// The linearization of the smooth forces the last step ended with, `[w_a; g'(w_a);
     /// g(w_a)]` (the measures' rates where the laws were last evaluated, the slopes and forces
-    /// there): the Newton predictor of the next step, also across a switch of basis (the
-    /// measures are physical; the new configuration's laws are evaluated at `w_a` again);
-    /// `3 p` values, in use once `predicting`.
+    /// there), and the rates of the last two steps `[w_k; w_k-1]`: the Newton predictor of the
+    /// next step ([`measures::PREDICTOR`]` p` values), also across a switch of basis (the
+    /// measures are physical; the new configuration's laws are evaluated at `w_a` again); in
+    /// use once `predicting`.
     predictor: Vec<f64>,
     /// Whether `predictor` holds a step's solution (not after initialization).
     predicting: bool,
@@ -377,7 +378,7 @@ impl Simulator {
             xd: v(n),
             x_projected: v(n),
             xd_projected: v(n),
-            solution: v(3 * p),
+            solution: v(measures::PREDICTOR * p),
             scratch: v(n * n),
             ends: v(basis::padded_rows(switching.len())),
             packed: v(n + p + 2),
@@ -415,7 +416,7 @@ impl Simulator {
             warnings: Vec::new(),
             track_energy: false,
             energy: EnergyBalance::default(),
-            predictor: v(3 * p),
+            predictor: v(measures::PREDICTOR * p),
             predicting: false,
             arch: pulp::Arch::new(),
             guard,
@@ -732,16 +733,25 @@ impl Simulator {
             ));
         }
         let p = self.sources.len();
-        // Version 2 states carry `[w; g']` (the last solution and slopes): the laws are
-        // evaluated at that point (below) to make it a linearization.
-        if !(s.predictor.is_empty() || s.predictor.len() == 3 * p || s.predictor.len() == 2 * p) {
+        // Version 3 states carry the linearization `[w_a; g'(w_a); g(w_a)]` without the rates,
+        // version 2 states `[w; g']` (the last solution and slopes; the laws are evaluated at
+        // `w` below to make it a linearization): both restore with the point as the last two
+        // rates (a law at rest, not extrapolated in the first step).
+        let stored = s.predictor.len();
+        if !(stored == 0 || stored == measures::PREDICTOR * p || stored == 3 * p || stored == 2 * p)
+        {
             return Err(TransientError::State(
                 "the Newton predictor does not fit the model".into(),
             ));
         }
-        self.predicting = !s.predictor.is_empty();
+        self.predicting = stored > 0;
         if self.predicting {
-            self.predictor[..s.predictor.len()].copy_from_slice(&s.predictor);
+            self.predictor[..stored].copy_from_slice(&s.predictor);
+            if stored < measures::PREDICTOR * p {
+                let (point, rest) = self.predictor.split_at_mut(p);
+                rest[2 * p..3 * p].copy_from_slice(point);
+                rest[3 * p..4 * p].copy_from_slice(point);
+            }
         }
         self.q[..d].copy_from_slice(&s.q);
         self.v[..d].copy_from_slice(&s.v);
@@ -1279,7 +1289,8 @@ impl Simulator {
         let laws = &self.bases[self.current].smooth;
         let p = laws.len();
         let (point, rest) = self.predictor.split_at_mut(p);
-        let (slopes, forces) = rest.split_at_mut(p);
+        let (slopes, rest) = rest.split_at_mut(p);
+        let forces = &mut rest[..p];
         for (j, law) in laws.iter().enumerate() {
             (forces[j], slopes[j]) = law.eval(point[j]);
         }
@@ -1566,12 +1577,16 @@ mod tests {
         }
     }
 
-    /// A state of format version 2 carries the predictor as the rates and slopes `[w; g']`;
-    /// restored, the laws are evaluated at `w` to make it a linearization. Cut from a version 3
-    /// predictor (whose point is where the laws were evaluated), it restores the same
-    /// linearization and the run goes on bit for bit.
+    /// A state of format version 3 carries the predictor's linearization `[w_a; g'(w_a);
+    /// g(w_a)]` without the last two rates, one of version 2 the rates and slopes `[w; g']`
+    /// (restored, the laws are evaluated at `w` to make it a linearization). Cut from a
+    /// version 4 predictor, both restore the same linearization with the point as the rates
+    /// (nothing extrapolated), and the run goes on to the solver's tolerance: the forces of
+    /// each step satisfy their equation to 1e-13 of the rates' scale whatever the starting
+    /// linearization, and after 1000 steps the speeds agree with the uncut run's to 1e-10
+    /// relative (measured: bit for bit here, the friction at rest in this load).
     #[test]
-    fn a_version_2_predictor_restores_to_the_same_run() {
+    fn version_2_and_3_predictors_restore_to_the_same_run() {
         let model = Model::default_model();
         let mut s = Simulator::new(&model, SolverOptions::default()).unwrap();
         s.initialize(2000.0, 60.0).unwrap();
@@ -1579,24 +1594,40 @@ mod tests {
         for k in 0..500 {
             s.step(torque(k)).unwrap();
         }
-        let mut state = s.snapshot();
+        let state = s.snapshot();
         let p = state.g.len();
-        assert_eq!(state.predictor.len(), 3 * p);
-        state.predictor.truncate(2 * p);
-        let mut other = Simulator::new(&model, SolverOptions::default()).unwrap();
-        other.restore(&state).unwrap();
+        assert_eq!(state.predictor.len(), super::measures::PREDICTOR * p);
+        let bits = |x: &[f64]| x.iter().map(|v| v.to_bits()).collect::<Vec<_>>();
+        let mut others = Vec::new();
+        for kept in [3 * p, 2 * p] {
+            let mut cut = state.clone();
+            cut.predictor.truncate(kept);
+            let mut other = Simulator::new(&model, SolverOptions::default()).unwrap();
+            other.restore(&cut).unwrap();
+            let restored = other.snapshot().predictor;
+            assert_eq!(bits(&restored[..3 * p]), bits(&state.predictor[..3 * p]));
+            assert_eq!(bits(&restored[3 * p..4 * p]), bits(&state.predictor[..p]));
+            assert_eq!(bits(&restored[4 * p..]), bits(&state.predictor[..p]));
+            others.push(other);
+        }
         for k in 500..1500 {
             s.step(torque(k)).unwrap();
-            other.step(torque(k)).unwrap();
+            for other in &mut others {
+                other.step(torque(k)).unwrap();
+            }
         }
-        let bits = |x: &[f64]| x.iter().map(|v| v.to_bits()).collect::<Vec<_>>();
-        let (a, b) = (s.snapshot(), other.snapshot());
-        assert_eq!(bits(&a.q), bits(&b.q));
-        assert_eq!(bits(&a.v), bits(&b.v));
-        assert_eq!(bits(&a.predictor), bits(&b.predictor));
+        let n = s.assembly().transform.len();
+        let scale = (0..n).map(|i| s.speed(i).abs()).fold(0.0, f64::max);
+        for other in &others {
+            assert_eq!(other.switches(), s.switches());
+            for i in 0..n {
+                let (a, b) = (s.speed(i), other.speed(i));
+                assert!((a - b).abs() <= 1e-10 * scale, "speed {i}: {a} vs {b}");
+            }
+        }
     }
 
-    /// A predictor of neither the version 3 nor the version 2 length is rejected by name.
+    /// A predictor of none of the version 4, 3 and 2 lengths is rejected by name.
     #[test]
     fn a_predictor_of_another_length_is_rejected() {
         let model = Model::default_model();

@@ -5,7 +5,8 @@
 //! a state of another model), the step count, held torque, switch count, configuration (one
 //! tag byte and one stage byte per coupling), the basis coordinates, velocities, accelerations,
 //! smooth forces, the energy accumulators and (from version 2) the Newton predictor of the next
-//! step: empty, or (version 3) the linearization of the smooth forces `[w_a; g'(w_a); g(w_a)]`,
+//! step: empty, or (version 4) the linearization of the smooth forces `[w_a; g'(w_a); g(w_a)]`
+//! and the rates of the last two steps `[w_k; w_k-1]`, (version 3) the linearization alone,
 //! (version 2) the last rates and slopes `[w; g']`, which the simulator linearizes at `w` on
 //! restore. Version 1 buffers are read with an empty predictor.
 
@@ -13,7 +14,7 @@ use super::TransientError;
 use crate::laws::{ClutchSide, ClutchState, MeshState, State};
 
 const MAGIC: &[u8; 4] = b"DLSS";
-const VERSION: u32 = 3;
+const VERSION: u32 = 4;
 
 /// A copy of a [`super::Simulator`]'s dynamic state (the cached bases are not part of it: they
 /// are rebuilt identically from the configuration).
