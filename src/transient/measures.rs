@@ -12,10 +12,10 @@
 
 use super::basis::{Curvature, Smooth, curvature_bound};
 
-/// Length of the Newton predictor in multiples of `p`: `[w_a; g'(w_a); g(w_a); w_k; w_k-1]`,
-/// the rates where the laws were last evaluated, their slopes and forces there, and the last
-/// two steps' solutions (see [`Unknowns::write`]).
-pub(crate) const PREDICTOR: usize = 5;
+/// Length of the Newton predictor in multiples of `p`: `[w_a; g'(w_a); g(w_a); w_k; w_k-1;
+/// w_k-2]`, the rates where the laws were last evaluated, their slopes and forces there, and
+/// the last three steps' solutions (see [`Unknowns::write`]).
+pub(crate) const PREDICTOR: usize = 6;
 
 /// Largest number of smooth forces a step can carry.
 pub(crate) const MAX_SMOOTH: usize = 64;
@@ -61,9 +61,9 @@ pub(crate) struct Unknowns<'a> {
 
 impl Unknowns<'_> {
     /// Writes the forces `g`, the linearization `(w_a, g'(w_a), g(w_a))` they belong to and
-    /// the rates: the solution `w_k`, and as `w_k-1` the last step's solution for the laws
-    /// that `moved` (linearized anew in this step), `w_k` again for the others (so that a law
-    /// at rest is not extrapolated: [`fixed`]).
+    /// the rates: the solution `w_k`, and as `w_k-1`, `w_k-2` the last two steps' solutions
+    /// for the laws that `moved` (linearized anew in this step), `w_k` again for the others
+    /// (so that a law at rest is not extrapolated: [`fixed`]).
     #[inline(always)]
     fn write<const P: usize>(
         self,
@@ -77,18 +77,20 @@ impl Unknowns<'_> {
         let (w, rest) = self.linearization.split_at_mut(p);
         let (gd, rest) = rest.split_at_mut(p);
         let (ga, rest) = rest.split_at_mut(p);
-        let (last, previous) = rest.split_at_mut(p);
+        let (last, rest) = rest.split_at_mut(p);
+        let (previous, earlier) = rest.split_at_mut(p);
         w.copy_from_slice(&point[..p]);
         gd.copy_from_slice(&slopes[..p]);
         ga.copy_from_slice(&forces[..p]);
         last.copy_from_slice(&solution[..p]);
-        let before = if self.predictor.len() == PREDICTOR * p {
-            &self.predictor[3 * p..4 * p]
+        let (b1, b2) = if self.predictor.len() == PREDICTOR * p {
+            (&self.predictor[3 * p..4 * p], &self.predictor[4 * p..5 * p])
         } else {
-            &solution[..p]
+            (&solution[..p], &solution[..p])
         };
         for j in 0..p {
-            previous[j] = if moved[j] { before[j] } else { solution[j] };
+            previous[j] = if moved[j] { b1[j] } else { solution[j] };
+            earlier[j] = if moved[j] { b2[j] } else { solution[j] };
         }
     }
 }
@@ -97,9 +99,9 @@ impl Unknowns<'_> {
 /// at rounding level); false when it does not get there.
 ///
 /// With a predictor, the laws whose rate moved in the last step and whose linearization would
-/// not cover the rate extrapolated from the last two steps (`2 w_k - w_k-1`) are first
-/// linearized there (in a steady acceleration, the clutch friction: so that its
-/// linearization is not left a step behind). The equation is then solved with the forces
+/// not cover the rate extrapolated from the last three steps (`3 (w_k - w_k-1) + w_k-2`, the
+/// quadratic through them) are first linearized there (in an acceleration or a decaying
+/// surge, the clutch friction: so that its linearization is not left a step behind). The equation is then solved with the forces
 /// linearized at the predictor's points `w_a` (one elimination): when Taylor's remainder bound over `[w_a, w]` keeps that
 /// solution's residual with the exact laws within the tolerance, it is the step's, with the
 /// linearized forces and the same linearization (no evaluation of the laws: in steady drive
@@ -169,7 +171,8 @@ fn fixed<const P: usize>(eq: &Equation, x: Unknowns) -> bool {
         let (point, rest) = x.predictor.split_at(p);
         let (slopes, rest) = rest.split_at(p);
         let (forces, rest) = rest.split_at(p);
-        let (last, previous) = rest.split_at(p);
+        let (last, rest) = rest.split_at(p);
+        let (previous, earlier) = rest.split_at(p);
         let (mut wa, mut ga) = ([0.0; P], [0.0; P]);
         wa[..p].copy_from_slice(point);
         gd[..p].copy_from_slice(slopes);
@@ -177,12 +180,13 @@ fn fixed<const P: usize>(eq: &Equation, x: Unknowns) -> bool {
         let mut moved = [false; P];
         if last != previous {
             let share = tolerance / P as f64;
-            let (mut predicted, mut before) = ([0.0; P], [0.0; P]);
+            let (mut predicted, mut before, mut b2) = ([0.0; P], [0.0; P], [0.0; P]);
             predicted[..p].copy_from_slice(last);
             before[..p].copy_from_slice(previous);
+            b2[..p].copy_from_slice(earlier);
             let mut change = [0.0; P];
             for j in 0..P {
-                predicted[j] += predicted[j] - before[j];
+                predicted[j] = 3.0 * (predicted[j] - before[j]) + b2[j];
                 change[j] = predicted[j] - wa[j];
             }
             let ahead = remainders(&weights, &curvature, &wa, &change);
@@ -501,8 +505,8 @@ mod tests {
         g: [f64; 3],
         predictor: &[f64],
         padded: bool,
-    ) -> ([f64; 3], [f64; 3], [f64; 15]) {
-        let (mut g, mut linearization) = (g, [0.0; 15]);
+    ) -> ([f64; 3], [f64; 3], [f64; 18]) {
+        let (mut g, mut linearization) = (g, [0.0; 18]);
         let eq = Equation {
             e: &E,
             e_column_max: &[0.02, 0.5, 0.01],
@@ -527,7 +531,7 @@ mod tests {
     /// Checks `w` against the root of each measure's equation found by bisection (monotone
     /// in w), the equation with the exact laws to the tolerance, and the forces against the
     /// returned linearization at `w`.
-    fn check(w0: [f64; 3], (w, g, lin): ([f64; 3], [f64; 3], [f64; 15])) {
+    fn check(w0: [f64; 3], (w, g, lin): ([f64; 3], [f64; 3], [f64; 18])) {
         let tolerance = 1e-13 * w0.iter().fold(1.0f64, |m, v| m.max(v.abs()));
         for j in 0..3 {
             let f = |v: f64| v + E[j * 4] * LAWS[j].eval(v).0 - w0[j];
@@ -589,10 +593,11 @@ mod tests {
             "the solution is the last rate"
         );
         assert_eq!(
-            solved.2[12..],
+            solved.2[12..15],
             solved.2[9..12],
             "no law moved: the rates are at rest"
         );
+        assert_eq!(solved.2[15..], solved.2[9..12]);
         check(near, solved);
         // A change the friction's linearization does not cover (its slope varies fast near
         // zero rate): that law alone is linearized again, the others keep their points; its
@@ -606,7 +611,7 @@ mod tests {
             "the other laws kept their points"
         );
         assert_eq!(solved.2[12], lin[9], "the friction's rate before");
-        assert_eq!(solved.2[13..], solved.2[10..12], "the others at rest");
+        assert_eq!(solved.2[13..15], solved.2[10..12], "the others at rest");
         check(friction, solved);
         let far = [0.25, 0.03, 26.0];
         let solved = run(far, g, &lin, false);
@@ -614,8 +619,8 @@ mod tests {
         check(far, solved);
     }
 
-    /// A law whose rate moved is linearized ahead, at the rate extrapolated from its last two
-    /// (`2 w_k - w_k-1`): when the next solution is there, the step ends with that
+    /// A law whose rate moved is linearized ahead, at the rate extrapolated from its last three
+    /// (`3 (w_k - w_k-1) + w_k-2`): when the next solution is there, the step ends with that
     /// linearization (the predictor's first elimination), to the tolerance with the exact
     /// laws; a law at rest keeps its point.
     #[test]
@@ -625,8 +630,9 @@ mod tests {
         let moved = [0.25, -0.02, 25.0];
         let (_, g, lin) = run(moved, g, &first, false);
         assert_eq!(lin[12], first[9], "the friction moved");
+        assert_eq!(lin[15], first[12], "and was at rest before");
         // The rates of a step whose solution is the extrapolated one.
-        let ahead = lin[9] + (lin[9] - lin[12]);
+        let ahead = 3.0 * (lin[9] - lin[12]) + lin[15];
         let target = [
             ahead + E[0] * LAWS[0].eval(ahead).0,
             moved[1] + 1e-10,
@@ -644,6 +650,7 @@ mod tests {
             solved.2[12], lin[9],
             "it moved: the rate before is the last step's"
         );
+        assert_eq!(solved.2[15], lin[12], "and the one before that");
         check(target, solved);
     }
 }

@@ -188,10 +188,10 @@ pub struct Simulator {
     energy: EnergyBalance,
     /// The linearization of the smooth forces the last step ended with, `[w_a; g'(w_a);
     /// g(w_a)]` (the measures' rates where the laws were last evaluated, the slopes and forces
-    /// there), and the rates of the last two steps `[w_k; w_k-1]`: the Newton predictor of the
-    /// next step ([`measures::PREDICTOR`]` p` values), also across a switch of basis (the
-    /// measures are physical; the new configuration's laws are evaluated at `w_a` again); in
-    /// use once `predicting`.
+    /// there), and the rates of the last three steps `[w_k; w_k-1; w_k-2]`: the Newton
+    /// predictor of the next step ([`measures::PREDICTOR`]` p` values), also across a switch of
+    /// basis (the measures are physical; the new configuration's laws are evaluated at `w_a`
+    /// again); in use once `predicting`.
     predictor: Vec<f64>,
     /// Whether `predictor` holds a step's solution (not after initialization).
     predicting: bool,
@@ -749,8 +749,9 @@ impl Simulator {
             self.predictor[..stored].copy_from_slice(&s.predictor);
             if stored < measures::PREDICTOR * p {
                 let (point, rest) = self.predictor.split_at_mut(p);
-                rest[2 * p..3 * p].copy_from_slice(point);
-                rest[3 * p..4 * p].copy_from_slice(point);
+                for rate in rest[2 * p..].chunks_exact_mut(p) {
+                    rate.copy_from_slice(point);
+                }
             }
         }
         self.q[..d].copy_from_slice(&s.q);
@@ -1606,8 +1607,9 @@ mod tests {
             other.restore(&cut).unwrap();
             let restored = other.snapshot().predictor;
             assert_eq!(bits(&restored[..3 * p]), bits(&state.predictor[..3 * p]));
-            assert_eq!(bits(&restored[3 * p..4 * p]), bits(&state.predictor[..p]));
-            assert_eq!(bits(&restored[4 * p..]), bits(&state.predictor[..p]));
+            for rate in restored[3 * p..].chunks_exact(p) {
+                assert_eq!(bits(rate), bits(&state.predictor[..p]));
+            }
             others.push(other);
         }
         for k in 500..1500 {

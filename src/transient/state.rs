@@ -6,9 +6,9 @@
 //! tag byte and one stage byte per coupling), the basis coordinates, velocities, accelerations,
 //! smooth forces, the energy accumulators and (from version 2) the Newton predictor of the next
 //! step: empty, or (version 4) the linearization of the smooth forces `[w_a; g'(w_a); g(w_a)]`
-//! and the rates of the last two steps `[w_k; w_k-1]`, (version 3) the linearization alone,
-//! (version 2) the last rates and slopes `[w; g']`, which the simulator linearizes at `w` on
-//! restore. Version 1 buffers are read with an empty predictor.
+//! and the rates of the last three steps `[w_k; w_k-1; w_k-2]`, (version 3) the linearization
+//! alone, (version 2) the last rates and slopes `[w; g']`, which the simulator linearizes at
+//! `w` on restore. Version 1 buffers are read with an empty predictor.
 
 use super::TransientError;
 use crate::laws::{ClutchSide, ClutchState, MeshState, State};
