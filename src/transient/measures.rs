@@ -98,14 +98,15 @@ impl Unknowns<'_> {
 /// Solves the equation to `1e-13` of the rates' scale (accepting `1e-9` when Newton stalls
 /// at rounding level); false when it does not get there.
 ///
-/// With a predictor, the laws whose rate moved in the last step and whose linearization would
-/// not cover the rate extrapolated from the last three steps (`3 (w_k - w_k-1) + w_k-2`, the
-/// quadratic through them) are first linearized there (in an acceleration or a decaying
-/// surge, the clutch friction: so that its linearization is not left a step behind). The equation is then solved with the forces
-/// linearized at the predictor's points `w_a` (one elimination): when Taylor's remainder bound over `[w_a, w]` keeps that
-/// solution's residual with the exact laws within the tolerance, it is the step's, with the
-/// linearized forces and the same linearization (no evaluation of the laws: in steady drive
-/// most steps end here). Otherwise the laws whose remainder takes more than their share of
+/// With a predictor in which a law's rate moved in the last step, each law whose
+/// linearization would not cover the rate extrapolated from its last three (`3 (w_k - w_k-1) +
+/// w_k-2`, the quadratic through them; `w_k` for a law at rest) is first linearized there (in
+/// an acceleration or a decaying surge, the clutch friction: so that its linearization is not
+/// left a step behind). The equation is then solved with the forces linearized at the
+/// predictor's points `w_a` (one elimination): when Taylor's remainder bound over `[w_a, w]`
+/// keeps that solution's residual with the exact laws within the tolerance, it is the step's,
+/// with the linearized forces and the same linearization (no evaluation of the laws: in steady
+/// drive most steps end here). Otherwise the laws whose remainder takes more than their share of
 /// the tolerance are linearized again at that solution and the equation solved again (in a
 /// decaying surge, the clutch friction alone: a rank-one update of the factors), a few times;
 /// then Newton starts from the last solution, and a Newton step is accepted in the same way
@@ -611,7 +612,9 @@ mod tests {
             "the other laws kept their points"
         );
         assert_eq!(solved.2[12], lin[9], "the friction's rate before");
+        assert_eq!(solved.2[15], lin[12], "and the one before that");
         assert_eq!(solved.2[13..15], solved.2[10..12], "the others at rest");
+        assert_eq!(solved.2[16..], solved.2[10..12]);
         check(friction, solved);
         let far = [0.25, 0.03, 26.0];
         let solved = run(far, g, &lin, false);

@@ -276,8 +276,8 @@ struct Workspace {
     xd: Vec<f64>,
     x_projected: Vec<f64>,
     xd_projected: Vec<f64>,
-    /// The linearization of the smooth forces the last trial step ended with (swapped into
-    /// the predictor when the step is committed).
+    /// The linearization of the smooth forces the last trial step ended with and its rates
+    /// (swapped into the predictor when the step is committed).
     solution: Vec<f64>,
     scratch: Vec<f64>,
     /// The switching couplings' measures at the end of the trial step, and the vector
@@ -735,7 +735,7 @@ impl Simulator {
         let p = self.sources.len();
         // Version 3 states carry the linearization `[w_a; g'(w_a); g(w_a)]` without the rates,
         // version 2 states `[w; g']` (the last solution and slopes; the laws are evaluated at
-        // `w` below to make it a linearization): both restore with the point as the last two
+        // `w` below to make it a linearization): both restore with the point as the last three
         // rates (a law at rest, not extrapolated in the first step).
         let stored = s.predictor.len();
         if !(stored == 0 || stored == measures::PREDICTOR * p || stored == 3 * p || stored == 2 * p)
@@ -1579,7 +1579,7 @@ mod tests {
     }
 
     /// A state of format version 3 carries the predictor's linearization `[w_a; g'(w_a);
-    /// g(w_a)]` without the last two rates, one of version 2 the rates and slopes `[w; g']`
+    /// g(w_a)]` without the last three rates, one of version 2 the rates and slopes `[w; g']`
     /// (restored, the laws are evaluated at `w` to make it a linearization). Cut from a
     /// version 4 predictor, both restore the same linearization with the point as the rates
     /// (nothing extrapolated), and the run goes on to the solver's tolerance: the forces of
