@@ -83,14 +83,24 @@ impl Unknowns<'_> {
         gd.copy_from_slice(&slopes[..p]);
         ga.copy_from_slice(&forces[..p]);
         last.copy_from_slice(&solution[..p]);
-        let (b1, b2) = if self.predictor.len() == PREDICTOR * p {
+        // The incoming `w_k-1`, `w_k-2` (the last step's `w_k`, `w_k-1`); without a
+        // predictor, the solution (at rest).
+        let (last_before, previous_before) = if self.predictor.len() == PREDICTOR * p {
             (&self.predictor[3 * p..4 * p], &self.predictor[4 * p..5 * p])
         } else {
             (&solution[..p], &solution[..p])
         };
         for j in 0..p {
-            previous[j] = if moved[j] { b1[j] } else { solution[j] };
-            earlier[j] = if moved[j] { b2[j] } else { solution[j] };
+            previous[j] = if moved[j] {
+                last_before[j]
+            } else {
+                solution[j]
+            };
+            earlier[j] = if moved[j] {
+                previous_before[j]
+            } else {
+                solution[j]
+            };
         }
     }
 }
@@ -178,16 +188,18 @@ fn fixed<const P: usize>(eq: &Equation, x: Unknowns) -> bool {
         wa[..p].copy_from_slice(point);
         gd[..p].copy_from_slice(slopes);
         ga[..p].copy_from_slice(forces);
+        // A law's share of the tolerance in the remainder bound.
+        let share = tolerance / P as f64;
         let mut moved = [false; P];
         if last != previous {
-            let share = tolerance / P as f64;
-            let (mut predicted, mut before, mut b2) = ([0.0; P], [0.0; P], [0.0; P]);
+            // The quadratic through the last three rates, one step ahead (padded with zeros).
+            let (mut predicted, mut w1, mut w2) = ([0.0; P], [0.0; P], [0.0; P]);
             predicted[..p].copy_from_slice(last);
-            before[..p].copy_from_slice(previous);
-            b2[..p].copy_from_slice(earlier);
+            w1[..p].copy_from_slice(previous);
+            w2[..p].copy_from_slice(earlier);
             let mut change = [0.0; P];
             for j in 0..P {
-                predicted[j] = 3.0 * (predicted[j] - before[j]) + b2[j];
+                predicted[j] = 3.0 * (predicted[j] - w1[j]) + w2[j];
                 change[j] = predicted[j] - wa[j];
             }
             let ahead = remainders(&weights, &curvature, &wa, &change);
@@ -232,7 +244,6 @@ fn fixed<const P: usize>(eq: &Equation, x: Unknowns) -> bool {
                 }
                 // The laws whose remainder takes more than their share of the tolerance are
                 // linearized again at the solution (in a surge the clutch friction alone).
-                let share = tolerance / P as f64;
                 let mut relinearized = 0;
                 let mut last = (0, 0.0);
                 for j in 0..P {
