@@ -47,9 +47,12 @@ fn blocked<const SUBTRACT: bool>(a: &[f64], rows: usize, cols: usize, x: &[f64],
         row_block::<4, SUBTRACT>(a, rows, i, x, &mut out[i..i + 4]);
         i += 4;
     }
-    while i < rows {
-        row_block::<1, SUBTRACT>(a, rows, i, x, &mut out[i..i + 1]);
-        i += 1;
+    // The last rows in one block too (independent sums, not one chain after the other).
+    match rows - i {
+        3 => row_block::<3, SUBTRACT>(a, rows, i, x, &mut out[i..]),
+        2 => row_block::<2, SUBTRACT>(a, rows, i, x, &mut out[i..]),
+        1 => row_block::<1, SUBTRACT>(a, rows, i, x, &mut out[i..]),
+        _ => {}
     }
 }
 
