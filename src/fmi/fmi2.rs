@@ -213,9 +213,9 @@ pub unsafe extern "C" fn fmi2GetReal(
 ) -> Fmi2Status {
     with(c, Call::GetValues, "fmi2GetReal", |i| {
         // SAFETY: `nvr` elements by the contract.
-        let vrs = unsafe { slice(vr, nvr) }.ok_or(null_argument("vr"))?;
+        let vrs = unsafe { slice(vr, nvr) }.ok_or_else(|| null_argument("vr"))?;
         // SAFETY: `nvr` writable elements by the contract.
-        let out = unsafe { slice_mut(value, nvr) }.ok_or(null_argument("value"))?;
+        let out = unsafe { slice_mut(value, nvr) }.ok_or_else(|| null_argument("value"))?;
         i.slave.get(vrs, out, VarType::Real)?;
         Ok(Status::Ok)
     })
@@ -234,9 +234,9 @@ pub unsafe extern "C" fn fmi2GetInteger(
 ) -> Fmi2Status {
     with(c, Call::GetValues, "fmi2GetInteger", |i| {
         // SAFETY: `nvr` elements by the contract.
-        let vrs = unsafe { slice(vr, nvr) }.ok_or(null_argument("vr"))?;
+        let vrs = unsafe { slice(vr, nvr) }.ok_or_else(|| null_argument("vr"))?;
         // SAFETY: `nvr` writable elements by the contract.
-        let out = unsafe { slice_mut(value, nvr) }.ok_or(null_argument("value"))?;
+        let out = unsafe { slice_mut(value, nvr) }.ok_or_else(|| null_argument("value"))?;
         let mut tmp = vec![0.0; nvr];
         i.slave.get(vrs, &mut tmp, VarType::Integer)?;
         for (o, t) in out.iter_mut().zip(tmp) {
@@ -259,7 +259,7 @@ pub unsafe extern "C" fn fmi2GetBoolean(
 ) -> Fmi2Status {
     with(c, Call::GetValues, "fmi2GetBoolean", |i| {
         // SAFETY: `nvr` elements by the contract.
-        let vrs = unsafe { slice(vr, nvr) }.ok_or(null_argument("vr"))?;
+        let vrs = unsafe { slice(vr, nvr) }.ok_or_else(|| null_argument("vr"))?;
         i.slave.no_variables_of_type(vrs, "Boolean")?;
         Ok(Status::Ok)
     })
@@ -278,7 +278,7 @@ pub unsafe extern "C" fn fmi2GetString(
 ) -> Fmi2Status {
     with(c, Call::GetValues, "fmi2GetString", |i| {
         // SAFETY: `nvr` elements by the contract.
-        let vrs = unsafe { slice(vr, nvr) }.ok_or(null_argument("vr"))?;
+        let vrs = unsafe { slice(vr, nvr) }.ok_or_else(|| null_argument("vr"))?;
         i.slave.no_variables_of_type(vrs, "String")?;
         Ok(Status::Ok)
     })
@@ -297,9 +297,9 @@ pub unsafe extern "C" fn fmi2SetReal(
 ) -> Fmi2Status {
     with(c, Call::SetValues, "fmi2SetReal", |i| {
         // SAFETY: `nvr` elements by the contract.
-        let vrs = unsafe { slice(vr, nvr) }.ok_or(null_argument("vr"))?;
+        let vrs = unsafe { slice(vr, nvr) }.ok_or_else(|| null_argument("vr"))?;
         // SAFETY: `nvr` elements by the contract.
-        let vals = unsafe { slice(value, nvr) }.ok_or(null_argument("value"))?;
+        let vals = unsafe { slice(value, nvr) }.ok_or_else(|| null_argument("value"))?;
         i.slave.set(vrs, vals, VarType::Real)?;
         Ok(Status::Ok)
     })
@@ -318,9 +318,9 @@ pub unsafe extern "C" fn fmi2SetInteger(
 ) -> Fmi2Status {
     with(c, Call::SetValues, "fmi2SetInteger", |i| {
         // SAFETY: `nvr` elements by the contract.
-        let vrs = unsafe { slice(vr, nvr) }.ok_or(null_argument("vr"))?;
+        let vrs = unsafe { slice(vr, nvr) }.ok_or_else(|| null_argument("vr"))?;
         // SAFETY: `nvr` elements by the contract.
-        let vals = unsafe { slice(value, nvr) }.ok_or(null_argument("value"))?;
+        let vals = unsafe { slice(value, nvr) }.ok_or_else(|| null_argument("value"))?;
         let vals: Vec<f64> = vals.iter().map(|&x| x as f64).collect();
         i.slave.set(vrs, &vals, VarType::Integer)?;
         Ok(Status::Ok)
@@ -340,7 +340,7 @@ pub unsafe extern "C" fn fmi2SetBoolean(
 ) -> Fmi2Status {
     with(c, Call::SetValues, "fmi2SetBoolean", |i| {
         // SAFETY: `nvr` elements by the contract.
-        let vrs = unsafe { slice(vr, nvr) }.ok_or(null_argument("vr"))?;
+        let vrs = unsafe { slice(vr, nvr) }.ok_or_else(|| null_argument("vr"))?;
         i.slave.no_variables_of_type(vrs, "Boolean")?;
         Ok(Status::Ok)
     })
@@ -359,7 +359,7 @@ pub unsafe extern "C" fn fmi2SetString(
 ) -> Fmi2Status {
     with(c, Call::SetValues, "fmi2SetString", |i| {
         // SAFETY: `nvr` elements by the contract.
-        let vrs = unsafe { slice(vr, nvr) }.ok_or(null_argument("vr"))?;
+        let vrs = unsafe { slice(vr, nvr) }.ok_or_else(|| null_argument("vr"))?;
         i.slave.no_variables_of_type(vrs, "String")?;
         Ok(Status::Ok)
     })
@@ -478,7 +478,7 @@ pub unsafe extern "C" fn fmi2GetRealStatus(
 ) -> Fmi2Status {
     with(c, Call::GetStatus, "fmi2GetRealStatus", |i| {
         // SAFETY: one writable element.
-        let out = unsafe { slice_mut(value, 1) }.ok_or(null_argument("value"))?;
+        let out = unsafe { slice_mut(value, 1) }.ok_or_else(|| null_argument("value"))?;
         if kind != 2 {
             return Err(SlaveError::BadArgument(format!(
                 "status kind {kind}: only fmi2LastSuccessfulTime (2) is a Real status"
@@ -501,7 +501,7 @@ pub unsafe extern "C" fn fmi2GetBooleanStatus(
 ) -> Fmi2Status {
     with(c, Call::GetStatus, "fmi2GetBooleanStatus", |_| {
         // SAFETY: one writable element.
-        let out = unsafe { slice_mut(value, 1) }.ok_or(null_argument("value"))?;
+        let out = unsafe { slice_mut(value, 1) }.ok_or_else(|| null_argument("value"))?;
         if kind != 3 {
             return Err(SlaveError::BadArgument(format!(
                 "status kind {kind}: only fmi2Terminated (3) is a Boolean status"

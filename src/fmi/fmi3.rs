@@ -253,9 +253,9 @@ pub unsafe extern "C" fn fmi3GetFloat64(
     with(c, Call::GetValues, "fmi3GetFloat64", |i| {
         check_counts(nvr, nvalues)?;
         // SAFETY: `nvr` elements by the contract.
-        let vrs = unsafe { slice(vr, nvr) }.ok_or(null_argument("valueReferences"))?;
+        let vrs = unsafe { slice(vr, nvr) }.ok_or_else(|| null_argument("valueReferences"))?;
         // SAFETY: `nvalues` writable elements by the contract.
-        let out = unsafe { slice_mut(values, nvalues) }.ok_or(null_argument("values"))?;
+        let out = unsafe { slice_mut(values, nvalues) }.ok_or_else(|| null_argument("values"))?;
         i.slave.get(vrs, out, VarType::Real)?;
         Ok(Status::Ok)
     })
@@ -276,9 +276,9 @@ pub unsafe extern "C" fn fmi3SetFloat64(
     with(c, Call::SetValues, "fmi3SetFloat64", |i| {
         check_counts(nvr, nvalues)?;
         // SAFETY: `nvr` elements by the contract.
-        let vrs = unsafe { slice(vr, nvr) }.ok_or(null_argument("valueReferences"))?;
+        let vrs = unsafe { slice(vr, nvr) }.ok_or_else(|| null_argument("valueReferences"))?;
         // SAFETY: `nvalues` elements by the contract.
-        let vals = unsafe { slice(values, nvalues) }.ok_or(null_argument("values"))?;
+        let vals = unsafe { slice(values, nvalues) }.ok_or_else(|| null_argument("values"))?;
         i.slave.set(vrs, vals, VarType::Real)?;
         Ok(Status::Ok)
     })
@@ -299,9 +299,9 @@ pub unsafe extern "C" fn fmi3GetInt32(
     with(c, Call::GetValues, "fmi3GetInt32", |i| {
         check_counts(nvr, nvalues)?;
         // SAFETY: `nvr` elements by the contract.
-        let vrs = unsafe { slice(vr, nvr) }.ok_or(null_argument("valueReferences"))?;
+        let vrs = unsafe { slice(vr, nvr) }.ok_or_else(|| null_argument("valueReferences"))?;
         // SAFETY: `nvalues` writable elements by the contract.
-        let out = unsafe { slice_mut(values, nvalues) }.ok_or(null_argument("values"))?;
+        let out = unsafe { slice_mut(values, nvalues) }.ok_or_else(|| null_argument("values"))?;
         let mut tmp = vec![0.0; nvr];
         i.slave.get(vrs, &mut tmp, VarType::Integer)?;
         for (o, t) in out.iter_mut().zip(tmp) {
@@ -326,9 +326,9 @@ pub unsafe extern "C" fn fmi3SetInt32(
     with(c, Call::SetValues, "fmi3SetInt32", |i| {
         check_counts(nvr, nvalues)?;
         // SAFETY: `nvr` elements by the contract.
-        let vrs = unsafe { slice(vr, nvr) }.ok_or(null_argument("valueReferences"))?;
+        let vrs = unsafe { slice(vr, nvr) }.ok_or_else(|| null_argument("valueReferences"))?;
         // SAFETY: `nvalues` elements by the contract.
-        let vals = unsafe { slice(values, nvalues) }.ok_or(null_argument("values"))?;
+        let vals = unsafe { slice(values, nvalues) }.ok_or_else(|| null_argument("values"))?;
         let vals: Vec<f64> = vals.iter().map(|&x| x as f64).collect();
         i.slave.set(vrs, &vals, VarType::Integer)?;
         Ok(Status::Ok)
@@ -348,7 +348,7 @@ macro_rules! no_variables {
             $(let _ = $arg;)*
             with(c, $call, stringify!($name), |i| {
                 // SAFETY: `nvr` elements by the contract.
-                let vrs = unsafe { slice(vr, nvr) }.ok_or(null_argument("valueReferences"))?;
+                let vrs = unsafe { slice(vr, nvr) }.ok_or_else(|| null_argument("valueReferences"))?;
                 i.slave.no_variables_of_type(vrs, $type_name)?;
                 Ok(Status::Ok)
             })
@@ -493,10 +493,10 @@ pub unsafe extern "C" fn fmi3DoStep(
                 (terminate_simulation, "terminateSimulation"),
                 (early_return, "earlyReturn"),
             ] {
-                slice_mut(p, 1).ok_or(null_argument(name))?[0] = false;
+                slice_mut(p, 1).ok_or_else(|| null_argument(name))?[0] = false;
             }
-            slice_mut(last_successful_time, 1).ok_or(null_argument("lastSuccessfulTime"))?[0] =
-                i.last_successful_time;
+            slice_mut(last_successful_time, 1)
+                .ok_or_else(|| null_argument("lastSuccessfulTime"))?[0] = i.last_successful_time;
         }
         r.map(|()| Status::Ok)
     })

@@ -417,7 +417,7 @@ pub(crate) mod fmu_state {
         handle_name: &'static str,
     ) -> Result<Status, SlaveError> {
         // SAFETY: a single writable handle by the contract.
-        let handle = unsafe { slice_mut(handle, 1) }.ok_or(null_argument(handle_name))?;
+        let handle = unsafe { slice_mut(handle, 1) }.ok_or_else(|| null_argument(handle_name))?;
         store(handle, i.slave.snapshot())
     }
 
@@ -463,7 +463,7 @@ pub(crate) mod fmu_state {
         // SAFETY: a live state by the contract.
         let s = unsafe { FmuStateBox::get(state) }?;
         // SAFETY: one writable element.
-        let out = unsafe { slice_mut(size, 1) }.ok_or(null_argument("size"))?;
+        let out = unsafe { slice_mut(size, 1) }.ok_or_else(|| null_argument("size"))?;
         out[0] = s.state.to_bytes().len();
         Ok(Status::Ok)
     }
@@ -486,7 +486,8 @@ pub(crate) mod fmu_state {
             )));
         }
         // SAFETY: `size` writable bytes by the contract.
-        let out = unsafe { slice_mut(buffer, size) }.ok_or(null_argument("serializedState"))?;
+        let out =
+            unsafe { slice_mut(buffer, size) }.ok_or_else(|| null_argument("serializedState"))?;
         out.copy_from_slice(&bytes);
         Ok(Status::Ok)
     }
@@ -502,9 +503,10 @@ pub(crate) mod fmu_state {
         handle_name: &'static str,
     ) -> Result<Status, SlaveError> {
         // SAFETY: `size` bytes by the contract.
-        let bytes = unsafe { slice(buffer, size) }.ok_or(null_argument("serializedState"))?;
+        let bytes =
+            unsafe { slice(buffer, size) }.ok_or_else(|| null_argument("serializedState"))?;
         // SAFETY: one writable handle.
-        let handle = unsafe { slice_mut(handle, 1) }.ok_or(null_argument(handle_name))?;
+        let handle = unsafe { slice_mut(handle, 1) }.ok_or_else(|| null_argument(handle_name))?;
         store(handle, slave::SlaveState::from_bytes(bytes)?)
     }
 

@@ -276,6 +276,9 @@ pub struct Slave {
     initialized: bool,
     /// Value reference of the internal step (read at every doStep).
     step_vr: usize,
+    /// Work space of [`Slave::get`]: the coordinates of the speeds read and their values.
+    speed_dofs: Vec<usize>,
+    speeds: Vec<f64>,
 }
 
 /// The value reference of a solver parameter (every table has them).
@@ -307,6 +310,8 @@ impl Slave {
             dirty: true,
             initialized: false,
             step_vr,
+            speed_dofs: Vec::new(),
+            speeds: Vec::new(),
         }
     }
 
@@ -399,10 +404,10 @@ impl Slave {
     }
 
     fn variable(&self, vr: u32, ty: VarType) -> Result<&super::variables::Variable, SlaveError> {
-        let v = self
-            .table
-            .get(vr)
-            .ok_or(SlaveError::UnknownValueReference(vr))?;
+        // Not `ok_or`: that builds the error (and drops it) on every successful look-up.
+        let Some(v) = self.table.get(vr) else {
+            return Err(SlaveError::UnknownValueReference(vr));
+        };
         if v.var_type != ty {
             return Err(SlaveError::WrongType {
                 name: v.name.clone(),
@@ -416,18 +421,39 @@ impl Slave {
         Ok(v)
     }
 
-    /// Reads variables of type `ty` into `out` (one per value reference).
+    /// Reads variables of type `ty` into `out` (one per value reference). The speeds among
+    /// them come from one product with the engine's basis ([`Simulator::speeds`]).
     pub fn get(&mut self, vrs: &[u32], out: &mut [f64], ty: VarType) -> Result<(), SlaveError> {
-        for (&vr, o) in vrs.iter().zip(out.iter_mut()) {
-            let binding = self.variable(vr, ty)?.binding.clone();
-            *o = match binding {
+        let n = vrs.len().min(out.len());
+        let mut dofs = std::mem::take(&mut self.speed_dofs);
+        dofs.clear();
+        for &vr in &vrs[..n] {
+            if let Binding::Speed(d) | Binding::Velocity(d) = self.variable(vr, ty)?.binding {
+                dofs.push(d);
+            }
+        }
+        let mut speeds = std::mem::take(&mut self.speeds);
+        speeds.resize(dofs.len(), 0.0);
+        let engine = if dofs.is_empty() {
+            Ok(())
+        } else {
+            self.ensure_engine().map(|e| e.speeds(&dofs, &mut speeds))
+        };
+        self.speed_dofs = dofs;
+        engine?;
+        let mut next_speed = speeds.iter();
+        for (&vr, o) in vrs[..n].iter().zip(out.iter_mut()) {
+            *o = match self.variable(vr, ty)?.binding {
                 Binding::Time => self.time(),
                 Binding::EngineTorque | Binding::Param(_) => self.values[vr as usize],
-                Binding::Speed(n) | Binding::Velocity(n) => self.ensure_engine()?.speed(n),
-                Binding::Angle(n) => self.ensure_engine()?.angle(n),
+                Binding::Speed(_) | Binding::Velocity(_) => {
+                    next_speed.next().copied().unwrap_or(f64::NAN)
+                }
+                Binding::Angle(d) => self.ensure_engine()?.angle(d),
                 Binding::Torque(e) => self.ensure_engine()?.element_output(e),
             };
         }
+        self.speeds = speeds;
         Ok(())
     }
 

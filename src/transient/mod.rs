@@ -258,6 +258,23 @@ impl pulp::WithSimd for Step<'_> {
     }
 }
 
+/// [`Simulator::speeds_in_place`] for [`pulp::Arch::dispatch`] (as [`Step`]: the product with
+/// the basis in AVX2 where the processor has it, the same numbers).
+struct Speeds<'a> {
+    simulator: &'a mut Simulator,
+    dofs: &'a [usize],
+    out: &'a mut [f64],
+}
+
+impl pulp::WithSimd for Speeds<'_> {
+    type Output = ();
+
+    #[inline(always)]
+    fn with_simd<S: pulp::Simd>(self, _: S) -> Self::Output {
+        self.simulator.speeds_in_place(self.dofs, self.out)
+    }
+}
+
 #[derive(Debug, Clone)]
 struct Workspace {
     /// The state at the end of the trial step (committed by [`Simulator::commit`]).
@@ -559,6 +576,31 @@ impl Simulator {
         self.full_value(dof, &self.v, false)
     }
 
+    /// Speeds of the full coordinates `dofs` into `out`: [`Simulator::speed`] of each, the
+    /// same numbers, from one product with the basis for all of them (each speed alone is a
+    /// chain of dependent additions over the modes).
+    pub fn speeds(&mut self, dofs: &[usize], out: &mut [f64]) {
+        self.arch.dispatch(Speeds {
+            simulator: self,
+            dofs,
+            out,
+        })
+    }
+
+    /// [`Simulator::speeds`], inlined into [`Speeds::with_simd`].
+    #[inline(always)]
+    fn speeds_in_place(&mut self, dofs: &[usize], out: &mut [f64]) {
+        let mut velocities = std::mem::take(&mut self.ws.xd);
+        self.to_full(&self.v, &mut velocities, false);
+        for (o, &dof) in out.iter_mut().zip(dofs) {
+            *o = self.assembly.transform[dof]
+                .iter()
+                .map(|&(r, t)| t * velocities[r])
+                .sum();
+        }
+        self.ws.xd = velocities;
+    }
+
     /// Torque of a model element, N·m (force, N, for translational springs and tyres); NaN for
     /// a rigid element. A shaft reports the torque of its first segment (at its first node).
     #[track_caller]
@@ -844,6 +886,7 @@ impl Simulator {
     }
 
     /// Full reduced coordinates from the basis coordinates (`with_static`: add `x_s`).
+    #[inline(always)]
     fn to_full(&self, coords: &[f64], out: &mut [f64], with_static: bool) {
         let b = &self.bases[self.current];
         let n = self.assembly.reduced_dim;
@@ -1444,6 +1487,35 @@ mod tests {
         assert_eq!(bits(&baseline.q), bits(&dispatched.q));
         assert_eq!(bits(&baseline.v), bits(&dispatched.v));
         assert_eq!(bits(&baseline.g), bits(&dispatched.g));
+    }
+
+    /// The speeds read together (one product with the basis, dispatched) are those read one
+    /// by one, bit for bit, for both solvers, in the middle of a rattling load (a basis other
+    /// than the first).
+    #[test]
+    fn speeds_read_together_equal_each_speed() {
+        let model = Model::default_model();
+        for solver in [super::SolverKind::PseudoModal, super::SolverKind::Full] {
+            let options = SolverOptions {
+                solver,
+                ..SolverOptions::default()
+            };
+            let mut s = Simulator::new(&model, options).unwrap();
+            s.initialize(2000.0, 60.0).unwrap();
+            for k in 0..3000 {
+                let t = k as f64 * 1e-4;
+                s.step(60.0 + 20.0 * (2.0 * std::f64::consts::PI * 5.0 * t).sin())
+                    .unwrap();
+            }
+            assert!(s.switches() > 10, "the load makes the gears rattle");
+            let dofs: Vec<usize> = (0..s.assembly().dofs.len()).collect();
+            let mut together = vec![0.0; dofs.len()];
+            s.speeds(&dofs, &mut together);
+            for (&dof, v) in dofs.iter().zip(&together) {
+                assert_eq!(v.to_bits(), s.speed(dof).to_bits(), "{solver:?} dof {dof}");
+            }
+            assert!(together.iter().any(|v| v.abs() > 100.0), "the engine turns");
+        }
     }
 
     /// The crossing guard changes no number: the main job's tip-in (a surge and its decay,
