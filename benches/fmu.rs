@@ -1,5 +1,7 @@
-//! Cost of one fmi2DoStep through the C ABI (1 ms communication step = 10 internal steps of
-//! 1e-4 s, default model, 20 modes), against the same 10 native Simulator steps. Both replay the
+//! Cost of one communication step through the C ABI (1 ms = 10 internal steps of 1e-4 s,
+//! default model, 20 modes): the calls of the smallest master loop, fmi2SetReal of the engine
+//! torque, fmi2DoStep and fmi2GetReal of the 8 speed outputs (the gear, shaft and wheel
+//! speeds and the vehicle velocity: the calls `tests/python/bench_fmpy.py` makes through fmpy), against the same 10 native Simulator steps. Both replay the
 //! same first second of simulated time (a fresh instance every 1000 steps, not timed), so the
 //! operating point does not drift with the number of iterations criterion chooses. A third case
 //! runs the rattling load on a warm instance, a fourth replays the main job's tip-in, a fifth
@@ -44,6 +46,16 @@ fn bench(c: &mut Criterion) {
     let vr = |n: &str| table.by_name(n).unwrap().value_reference;
     // Looked up once: the timed loops measure the FMU, not the table's name search.
     let engine_torque = vr("engine_torque");
+    // The outputs the fmpy loop reads: the speeds and the vehicle velocity, in the model
+    // description's order.
+    let speeds: Vec<u32> = table
+        .variables
+        .iter()
+        .filter(|v| v.name.ends_with(".speed") || v.name.ends_with(".velocity"))
+        .take(8)
+        .map(|v| v.value_reference)
+        .collect();
+    assert_eq!(speeds.len(), 8, "the default model has 8 speed outputs");
     // A fresh, initialized instance with the engine torque `torque0` at the start.
     let fresh_at = |torque0: f64| {
         let mut f = Fmu2::instantiate(&dir, "Driveline", &guid).unwrap();
@@ -57,6 +69,7 @@ fn bench(c: &mut Criterion) {
     // `law` (of the step index) on fresh instances (instantiation not timed).
     let replay = |iters: u64, cycle: u64, law: &dyn Fn(u64) -> f64| {
         let mut elapsed = Duration::ZERO;
+        let mut outputs = [0.0; 8];
         let mut fmu = fresh_at(law(0));
         for k in 0..iters {
             if k > 0 && k % cycle == 0 {
@@ -66,19 +79,22 @@ fn bench(c: &mut Criterion) {
             let start = Instant::now();
             fmu.set_real(engine_torque, law(k % cycle)).unwrap();
             fmu.do_step(t, 1e-3).unwrap();
+            fmu.get_reals(&speeds, &mut outputs).unwrap();
             elapsed += start.elapsed();
         }
         elapsed
     };
-    c.bench_function("fmi2DoStep 1 ms (10 x 1e-4 s, 20 modes)", |b| {
-        b.iter_custom(|iters| replay(iters, CYCLE, &torque))
-    });
+    c.bench_function(
+        "fmi2 setReal + doStep 1 ms + getReal x8 (10 x 1e-4 s, 20 modes)",
+        |b| b.iter_custom(|iters| replay(iters, CYCLE, &torque)),
+    );
     // The same rattling load on a warm instance: its first 2 s (the bases of the configurations
     // it visits built) are not timed, then it keeps running.
     c.bench_function(
-        "fmi2DoStep 1 ms, rattling, warm instance (10 x 1e-4 s, 20 modes)",
+        "fmi2 setReal + doStep 1 ms + getReal x8, rattling, warm instance (10 x 1e-4 s, 20 modes)",
         |b| {
             let mut fmu = fresh_fmu();
+            let mut outputs = [0.0; 8];
             let mut k = 0u64;
             while k < 2 * CYCLE {
                 fmu.set_real(engine_torque, torque(k)).unwrap();
@@ -88,6 +104,7 @@ fn bench(c: &mut Criterion) {
             b.iter(|| {
                 fmu.set_real(engine_torque, torque(k)).unwrap();
                 fmu.do_step(k as f64 * 1e-3, 1e-3).unwrap();
+                fmu.get_reals(&speeds, &mut outputs).unwrap();
                 k += 1;
             })
         },
@@ -95,7 +112,7 @@ fn bench(c: &mut Criterion) {
     // The main job's scenario (examples/surging_tip_in.toml): 6.2 N·m, raised to 80 N·m
     // between 0.2 and 0.3 s, surging, then settling; its first 3 s replayed.
     c.bench_function(
-        "fmi2DoStep 1 ms, tip-in 6.2 -> 80 N·m (10 x 1e-4 s, 20 modes)",
+        "fmi2 setReal + doStep 1 ms + getReal x8, tip-in 6.2 -> 80 N·m (10 x 1e-4 s, 20 modes)",
         |b| {
             let tip_in =
                 |k: u64| 6.2 + (80.0 - 6.2) * ((k as f64 * 1e-3 - 0.2) / 0.1).clamp(0.0, 1.0);
@@ -105,13 +122,15 @@ fn bench(c: &mut Criterion) {
     // Steady drive for comparison: constant 60 N·m, no rattle (the loose gears rest on their
     // drag flanks), measured on one instance that keeps running.
     c.bench_function(
-        "fmi2DoStep 1 ms, steady 60 N·m (10 x 1e-4 s, 20 modes)",
+        "fmi2 setReal + doStep 1 ms + getReal x8, steady 60 N·m (10 x 1e-4 s, 20 modes)",
         |b| {
             let mut fmu = fresh_fmu();
-            fmu.set_real(engine_torque, 60.0).unwrap();
+            let mut outputs = [0.0; 8];
             let mut k = 0u64;
             b.iter(|| {
+                fmu.set_real(engine_torque, 60.0).unwrap();
                 fmu.do_step(k as f64 * 1e-3, 1e-3).unwrap();
+                fmu.get_reals(&speeds, &mut outputs).unwrap();
                 k += 1;
             })
         },

@@ -164,6 +164,16 @@ impl Fmu2 {
         Ok(value)
     }
 
+    /// `fmi2GetReal` of the variables `vrs` into `values` in one call, as a master reads its
+    /// outputs (the shorter of the two slices is the count).
+    pub fn get_reals(&mut self, vrs: &[u32], values: &mut [f64]) -> Result<(), ImportError> {
+        let n = vrs.len().min(values.len());
+        // SAFETY: `n` value references readable and `n` f64 writable, both for the call.
+        check("fmi2GetReal", unsafe {
+            (self.get)(self.instance, vrs.as_ptr(), n, values.as_mut_ptr())
+        })
+    }
+
     /// `fmi2DoStep` from `t` over `h`.
     pub fn do_step(&mut self, t: f64, h: f64) -> Result<(), ImportError> {
         // SAFETY: `instance` is live; plain values.

@@ -1,12 +1,13 @@
 """fmpy's per-step cost on the Driveline FMU: time per communication step through fmpy (set the
-torque input, doStep of 1 ms, get 8 outputs) at the operating points of benches/fmu.rs, 2000 rpm:
-(1) 60 N.m mean with a 5 Hz swing of +-20 N.m, a fresh instance every 1000 steps (not timed);
-(2) the main job's tip-in, 6.2 N.m raised to 80 N.m between 0.2 and 0.3 s, its first 3 s, a
-fresh instance every 3000 steps; (3) steady drive at a constant 60 N.m (no crossings), 3000
-steps; (4) fmpy's own master, simulate_fmu, on the steady case (an input table, 8 outputs
-recorded). fmpy's own overhead is each time minus the FMU's doStep cost of the same case that
-`cargo bench --bench fmu` measures (three estimates of the minimal loop's overhead, one of
-simulate_fmu's).
+torque input, doStep of 1 ms, get the 8 speed outputs: 7 speeds and the vehicle velocity) at
+the operating points of benches/fmu.rs, 2000 rpm: (1) 60 N.m mean with a 5 Hz swing of +-20
+N.m, a fresh instance every 1000 steps (not timed); (2) the main job's tip-in, 6.2 N.m raised
+to 80 N.m between 0.2 and 0.3 s, its first 3 s, a fresh instance every 3000 steps; (3) steady
+drive at a constant 60 N.m (no crossings), 3000 steps; (4) fmpy's own master, simulate_fmu, on
+the steady case (an input table, the same 8 outputs recorded). fmpy's own overhead is each
+time minus the FMU's cost of the same calls (setReal, doStep, getReal of the same 8 outputs)
+in the same case, which `cargo bench --bench fmu` measures (three estimates of the minimal
+loop's overhead, one of simulate_fmu's).
 Usage: python bench_fmpy.py [REPEATS]"""
 import math
 import sys
@@ -34,7 +35,8 @@ def median_step(torque, steps, repeats):
     for rep in range(repeats):
         inst = Fmu2(str(FMU2))
         inst.start({"initial_rpm": 2000.0}, torque=torque(0))
-        outs = [v for v in inst.vr if v.endswith(".speed")][:8]
+        outs = [v for v in inst.vr if v.endswith((".speed", ".velocity"))][:8]
+        assert len(outs) == 8, outs
         vrs = [inst.vr[o] for o in outs]
         t0 = time.perf_counter()
         for k in range(steps):
@@ -58,7 +60,7 @@ def median_simulate(steps, repeats):
     excluded; extraction and model description reading outside the timing)."""
     md = fmpy.read_model_description(str(FMU2))
     unzipdir = fmpy.extract(str(FMU2))
-    outputs = [v.name for v in md.modelVariables if v.name.endswith(".speed")][:8]
+    outputs = [v.name for v in md.modelVariables if v.name.endswith((".speed", ".velocity"))][:8]
     table = np.array([(0.0, 60.0), (10.0, 60.0)], dtype=[("time", float), ("engine_torque", float)])
     def run(n):
         t0 = time.perf_counter()
