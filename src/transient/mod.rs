@@ -1462,6 +1462,20 @@ mod tests {
     use super::{Simulator, SolverOptions};
     use crate::model::Model;
 
+    /// The rattling load of these tests, N·m at time `t`: 60 N·m with a 5 Hz swing of ±20 N·m
+    /// (close to the surging resonance: the loose gears rattle).
+    fn rattling_torque(t: f64) -> f64 {
+        60.0 + 20.0 * (2.0 * std::f64::consts::PI * 5.0 * t).sin()
+    }
+
+    /// Initializes `s` at 2000 rpm and runs the first 0.3 s of the rattling load.
+    fn rattle_for_0_3_s(s: &mut Simulator) {
+        s.initialize(2000.0, rattling_torque(0.0)).unwrap();
+        for k in 0..3000 {
+            s.step(rattling_torque(k as f64 * 1e-4)).unwrap();
+        }
+    }
+
     /// The step dispatched to the processor's widest instruction set gives the numbers of the
     /// baseline (SSE2) build, bit for bit: rattling gear meshes (crossings, new bases) and the
     /// smooth forces of the default model, 0.3 s.
@@ -1471,12 +1485,7 @@ mod tests {
         let run = |arch: pulp::Arch| {
             let mut s = Simulator::new(&model, SolverOptions::default()).unwrap();
             s.arch = arch;
-            s.initialize(2000.0, 60.0).unwrap();
-            for k in 0..3000 {
-                let t = k as f64 * 1e-4;
-                s.step(60.0 + 20.0 * (2.0 * std::f64::consts::PI * 5.0 * t).sin())
-                    .unwrap();
-            }
+            rattle_for_0_3_s(&mut s);
             assert!(s.switches() > 50, "the load makes the gears rattle");
             (s.snapshot(), s.switches())
         };
@@ -1501,12 +1510,7 @@ mod tests {
                 ..SolverOptions::default()
             };
             let mut s = Simulator::new(&model, options).unwrap();
-            s.initialize(2000.0, 60.0).unwrap();
-            for k in 0..3000 {
-                let t = k as f64 * 1e-4;
-                s.step(60.0 + 20.0 * (2.0 * std::f64::consts::PI * 5.0 * t).sin())
-                    .unwrap();
-            }
+            rattle_for_0_3_s(&mut s);
             assert!(s.switches() > 10, "the load makes the gears rattle");
             let dofs: Vec<usize> = (0..s.assembly().dofs.len()).collect();
             let mut together = vec![0.0; dofs.len()];
@@ -1526,7 +1530,6 @@ mod tests {
     fn the_crossing_guard_changes_no_number() {
         let model = Model::default_model();
         let tip_in = |t: f64| 6.2 + (80.0 - 6.2) * ((t - 0.2) / 0.1).clamp(0.0, 1.0);
-        let rattle = |t: f64| 60.0 + 20.0 * (2.0 * std::f64::consts::PI * 5.0 * t).sin();
         let run = |torque: &dyn Fn(f64) -> f64, guarded: bool| {
             let mut s = Simulator::new(&model, SolverOptions::default()).unwrap();
             s.initialize(2000.0, torque(0.0)).unwrap();
@@ -1542,7 +1545,7 @@ mod tests {
         };
         for (name, torque) in [
             ("tip-in", &tip_in as &dyn Fn(f64) -> f64),
-            ("rattle", &rattle),
+            ("rattle", &rattling_torque),
         ] {
             let (guarded, switches, measured) = run(torque, true);
             let (plain, plain_switches, plain_measured) = run(torque, false);
