@@ -447,7 +447,7 @@ pub unsafe extern "C" fn fmi2DeSerializeFMUstate(
     })
 }
 
-/// `fmi2DoStep`: `round(h / solver.step)` internal steps with the input held.
+/// `fmi2DoStep`: the internal steps of `h` (the last one shortened to fit) with the input held.
 #[unsafe(no_mangle)]
 pub extern "C" fn fmi2DoStep(
     c: Component,

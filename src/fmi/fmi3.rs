@@ -470,8 +470,8 @@ pub unsafe extern "C" fn fmi3DeserializeFMUState(
     })
 }
 
-/// `fmi3DoStep`: `round(h / solver.step)` internal steps with the input held; never returns
-/// early, never needs event handling.
+/// `fmi3DoStep`: the internal steps of `h` (the last one shortened to fit) with the input
+/// held; never returns early, never needs event handling.
 ///
 /// # Safety
 /// The four output pointers are writable.

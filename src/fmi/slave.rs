@@ -3,11 +3,11 @@
 //! its [`SlaveError`]s to a status through [`SlaveError::status`].
 //!
 //! Communication steps: `do_step(t, h)` requires `t` to equal the slave's time (within 1e-9
-//! relative to `max(|t|, step)`) and `h` to be a positive multiple of the internal step
-//! `solver.step` within 1e-9 relative; it then takes `round(h / step)` internal steps with the
-//! input torque held. A step that is not such a multiple is refused with an error naming both
-//! sizes (the transient engine has one fixed step, so a shortened last sub-step is not offered),
-//! and so is a step past the stop time the importer defined. A step that fails part way (the
+//! relative to `max(|t|, step)`) and `h` to be positive; it then takes the internal steps of
+//! `solver.step` that fit in `h` with the input torque held, and a shortened last one for the
+//! rest when `h` is not a multiple of the internal step within 1e-9 relative (a Newmark step of
+//! that length, with its own operator: the rest of a step after a switch is taken the same
+//! way). A step past the stop time the importer defined is refused. A step that fails part way (the
 //! engine's iteration, or a state no longer finite) is rolled back: the slave stays at `t`.
 #![forbid(unsafe_code)]
 
@@ -161,11 +161,13 @@ pub struct SlaveState {
     input: f64,
     start_time: f64,
     steps: u64,
+    /// The time of shortened internal steps (format version 2; 0 before).
+    partial_time: f64,
     engine: Option<SimulatorState>,
 }
 
 const STATE_MAGIC: &[u8; 8] = b"DLFMUST\0";
-const STATE_VERSION: u32 = 1;
+const STATE_VERSION: u32 = 2;
 
 /// FNV-1a 64-bit hash: the checksum of serialized states and the basis of the token.
 pub fn fnv1a64(data: &[u8], seed: u64) -> u64 {
@@ -187,6 +189,7 @@ impl SlaveState {
         b.extend_from_slice(&self.input.to_le_bytes());
         b.extend_from_slice(&self.start_time.to_le_bytes());
         b.extend_from_slice(&self.steps.to_le_bytes());
+        b.extend_from_slice(&self.partial_time.to_le_bytes());
         match &self.engine {
             Some(e) => {
                 let bytes = e.to_bytes();
@@ -214,9 +217,9 @@ impl SlaveState {
         }
         let mut r = Reader { b: body, at: 8 };
         let version = u32::from_le_bytes(r.take(4)?.try_into().expect("4 bytes"));
-        if version != STATE_VERSION {
+        if !(1..=STATE_VERSION).contains(&version) {
             return Err(SlaveError::BadState(format!(
-                "format version {version}, this FMU reads version {STATE_VERSION}"
+                "format version {version}, this FMU reads versions 1 to {STATE_VERSION}"
             )));
         }
         let n = r.u64()? as usize;
@@ -227,6 +230,7 @@ impl SlaveState {
         let input = r.f64()?;
         let start_time = r.f64()?;
         let steps = r.u64()?;
+        let partial_time = if version >= 2 { r.f64()? } else { 0.0 };
         let engine = match r.take(1)?[0] {
             0 => None,
             1 => {
@@ -244,6 +248,7 @@ impl SlaveState {
             input,
             start_time,
             steps,
+            partial_time,
             engine,
         })
     }
@@ -284,7 +289,9 @@ pub struct Slave {
     /// Current value of every variable (parameters as set, input as set; outputs unused).
     values: Vec<f64>,
     start_time: f64,
+    /// Full internal steps and the time of shortened ones since initialization.
     steps: u64,
+    partial_time: f64,
     engine: Option<Simulator>,
     /// Parameters changed since the engine was built.
     dirty: bool,
@@ -326,6 +333,7 @@ impl Slave {
             values,
             start_time: 0.0,
             steps: 0,
+            partial_time: 0.0,
             engine: None,
             dirty: true,
             initialized: false,
@@ -376,7 +384,7 @@ impl Slave {
 
     /// The communication time.
     pub fn time(&self) -> f64 {
-        self.start_time + self.steps as f64 * self.step()
+        self.start_time + self.steps as f64 * self.step() + self.partial_time
     }
 
     fn param_value(&self, p: &Param) -> f64 {
@@ -429,6 +437,7 @@ impl Slave {
             self.engine = Some(sim);
             self.dirty = false;
             self.steps = 0;
+            self.partial_time = 0.0;
         }
         Ok(self.engine.as_mut().expect("just built"))
     }
@@ -593,15 +602,15 @@ impl Slave {
                 reason: "must be positive and finite",
             });
         }
+        // Full internal steps, and the rest unless h is a multiple of the step.
         let ratio = h / internal;
-        let n = ratio.round();
-        if n < 1.0 || (ratio - n).abs() > 1e-9 * ratio {
-            return Err(SlaveError::BadStep {
-                step: h,
-                internal,
-                reason: "must be a multiple of the internal step within 1e-9 relative",
-            });
-        }
+        let (full, rest) = if ratio.round() >= 1.0 && (ratio - ratio.round()).abs() <= 1e-9 * ratio
+        {
+            (ratio.round() as u64, 0.0)
+        } else {
+            let full = ratio.floor();
+            (full as u64, h - full * internal)
+        };
         if let Some(stop) = self.stop_time
             && t + h > stop + 1e-9 * stop.abs().max(internal)
         {
@@ -614,30 +623,37 @@ impl Slave {
             .expect("initialized slaves have an engine");
         engine.snapshot_into(&mut self.rollback);
         let mut failure = None;
-        for k in 0..n as u64 {
+        for k in 0..full {
             if let Err(source) = engine.step(torque) {
-                failure = Some((k, source));
+                failure = Some((k as f64 * internal, source));
                 break;
             }
+        }
+        if failure.is_none()
+            && rest > 0.0
+            && let Err(source) = engine.step_by(torque, rest)
+        {
+            failure = Some((full as f64 * internal, source));
         }
         if failure.is_none()
             && let Some(value) = engine.non_finite_state()
         {
             failure = Some((
-                n as u64,
+                h,
                 TransientError::NotFinite {
                     what: "the state at the end of the step (an input far out of range?)",
                     value,
                 },
             ));
         }
-        let Some((k, source)) = failure else {
-            self.steps += n as u64;
+        let Some((offset, source)) = failure else {
+            self.steps += full;
+            self.partial_time += rest;
             return Ok(());
         };
         engine.restore(&self.rollback)?;
         Err(SlaveError::StepFailed {
-            at: now + k as f64 * internal,
+            at: now + offset,
             kept: now,
             source: Box::new(source),
         })
@@ -650,6 +666,7 @@ impl Slave {
             input: self.values[1],
             start_time: self.start_time,
             steps: self.steps,
+            partial_time: self.partial_time,
             engine: if self.dirty {
                 None
             } else {
@@ -680,12 +697,14 @@ impl Slave {
             Some(e) => {
                 self.ensure_engine()?.restore(e)?;
                 self.steps = s.steps;
+                self.partial_time = s.partial_time;
                 self.initialized = true;
             }
             None => {
                 self.engine = None;
                 self.dirty = true;
                 self.steps = s.steps;
+                self.partial_time = s.partial_time;
                 self.initialized = false;
             }
         }
@@ -709,6 +728,7 @@ mod tests {
             input: 3.0,
             start_time: 0.0,
             steps: 7,
+            partial_time: 5e-5,
             engine: None,
         };
         let b = s.to_bytes();

@@ -547,7 +547,7 @@ impl VariableTable {
             VarType::Real,
             "s",
             Some(options.step),
-            "Internal integration step; communication steps must be multiples of it".into(),
+            "Internal integration step (the last of a communication step that is not a multiple of it is shortened)".into(),
             Binding::Param(Param::Step),
         );
         push(

@@ -102,6 +102,14 @@ pub enum TransientError {
     /// `step` was called before `initialize`.
     #[error("the simulator is not initialized (call initialize first)")]
     NotInitialized,
+    /// A shortened step that is not in `(0, step]`.
+    #[error("a step of {length} s: must be positive and at most the internal step {step} s")]
+    BadStepLength {
+        /// The length asked for.
+        length: f64,
+        /// The internal step.
+        step: f64,
+    },
     /// The Newmark operator is singular.
     #[error("the Newmark operator of step {step} s is not positive definite")]
     Singular {
@@ -175,6 +183,8 @@ pub struct Simulator {
     current: usize,
     initialized: bool,
     steps: u64,
+    /// The time taken by shortened steps ([`Simulator::step_by`]) since `initialize`, s.
+    partial_time: f64,
     torque: f64,
     q: Vec<f64>,
     v: Vec<f64>,
@@ -247,6 +257,8 @@ impl CrossingGuard {
 struct Step<'a> {
     simulator: &'a mut Simulator,
     engine_torque: f64,
+    /// The step length, `options.step` or shorter.
+    length: f64,
 }
 
 impl pulp::WithSimd for Step<'_> {
@@ -254,7 +266,8 @@ impl pulp::WithSimd for Step<'_> {
 
     #[inline(always)]
     fn with_simd<S: pulp::Simd>(self, _: S) -> Self::Output {
-        self.simulator.step_in_place(self.engine_torque)
+        self.simulator
+            .step_in_place(self.engine_torque, self.length)
     }
 }
 
@@ -422,6 +435,7 @@ impl Simulator {
             current: 0,
             initialized: false,
             steps: 0,
+            partial_time: 0.0,
             torque: 0.0,
             q: v(n),
             v: v(basis::padded_rows(n)), // swapped with `ws.v1`
@@ -487,6 +501,7 @@ impl Simulator {
             self.warn(w.clone());
         }
         self.steps = 0;
+        self.partial_time = 0.0;
         self.switches = 0;
         self.torque = engine_torque;
         self.predicting = false;
@@ -501,16 +516,39 @@ impl Simulator {
     /// Advances one internal step of `options.step` with the engine torque held at
     /// `engine_torque` over the step.
     pub fn step(&mut self, engine_torque: f64) -> Result<(), TransientError> {
+        let length = self.options.step;
         self.arch.dispatch(Step {
             simulator: self,
             engine_torque,
+            length,
         })
     }
 
-    /// [`Simulator::step`], inlined into [`Step::with_simd`] (compiled for each instruction
-    /// set that [`pulp::Arch`] dispatches to).
+    /// Advances by `length` in `(0, options.step]` with the engine torque held: a step of
+    /// `options.step` is [`Simulator::step`]; a shorter one (the rest of a communication step
+    /// that is not a multiple of the internal step) factorizes its own Newmark operator, as the
+    /// rest of a step after a switch does, and adds to [`Simulator::time`] what it took.
+    pub fn step_by(&mut self, engine_torque: f64, length: f64) -> Result<(), TransientError> {
+        if length == self.options.step {
+            return self.step(engine_torque);
+        }
+        if !(length > 0.0 && length < self.options.step) {
+            return Err(TransientError::BadStepLength {
+                length,
+                step: self.options.step,
+            });
+        }
+        self.arch.dispatch(Step {
+            simulator: self,
+            engine_torque,
+            length,
+        })
+    }
+
+    /// [`Simulator::step_by`], inlined into [`Step::with_simd`] (compiled for each instruction
+    /// set that [`pulp::Arch`] dispatches to); `dt` is `options.step` or shorter.
     #[inline(always)]
-    fn step_in_place(&mut self, engine_torque: f64) -> Result<(), TransientError> {
+    fn step_in_place(&mut self, engine_torque: f64, dt: f64) -> Result<(), TransientError> {
         if !self.initialized {
             return Err(TransientError::NotInitialized);
         }
@@ -529,9 +567,9 @@ impl Simulator {
             }
             self.torque = engine_torque;
         }
-        let dt = self.options.step;
+        let full = dt == self.options.step;
         let mut remaining = dt;
-        let mut nominal = true;
+        let mut nominal = full;
         for _ in 0..=MAX_SWITCHES_PER_STEP {
             self.advance(remaining, nominal)?;
             let Some((coupling, s, next)) = self.first_crossing(remaining) else {
@@ -550,16 +588,20 @@ impl Simulator {
                 break;
             }
         }
-        self.steps += 1;
+        if full {
+            self.steps += 1;
+        } else {
+            self.partial_time += dt;
+        }
         Ok(())
     }
 
     /// Simulated time, s.
     pub fn time(&self) -> f64 {
-        self.steps as f64 * self.options.step
+        self.steps as f64 * self.options.step + self.partial_time
     }
 
-    /// Number of steps taken since `initialize`.
+    /// Number of full internal steps taken since `initialize` (shortened ones not counted).
     pub fn steps(&self) -> u64 {
         self.steps
     }
@@ -719,6 +761,7 @@ impl Simulator {
         out.couplings = self.assembly.couplings.len() as u32;
         out.initialized = self.initialized;
         out.steps = self.steps;
+        out.partial_time = self.partial_time;
         out.torque = self.torque;
         out.switches = self.switches;
         out.configuration.clear();
@@ -831,6 +874,7 @@ impl Simulator {
         self.a[..d].copy_from_slice(&s.a);
         self.g.copy_from_slice(&s.g);
         self.steps = s.steps;
+        self.partial_time = s.partial_time;
         self.torque = s.torque;
         self.switches = s.switches;
         if s.predictor.len() == 2 * p {
@@ -1099,9 +1143,7 @@ impl Simulator {
                 linearization: &mut ws.solution,
             };
             if !measures::solve(&equation, unknowns) {
-                return Err(TransientError::NoConvergence {
-                    time: self.steps as f64 * self.options.step,
-                });
+                return Err(TransientError::NoConvergence { time: self.time() });
             }
         }
         // v1 = S^-1 (r - h/2 B g1).
@@ -1529,6 +1571,62 @@ mod tests {
         for k in 0..3000 {
             s.step(rattling_torque(k as f64 * 1e-4)).unwrap();
         }
+    }
+
+    /// Shortened steps are Newmark steps of their own length: halves of the internal step
+    /// taken by `step_by` give the run of a simulator whose internal step is the half, into
+    /// the rattling of the gears (crossings and switches inside the halves); time counts them.
+    /// The two operators are computed differently (factored for a shortened step), so the
+    /// runs agree to rounding: 1e-13 relative until the gears rattle, then the impacts amplify
+    /// it (measured: 1.3e-12 at 0.22 s after 19 switches, 1.4e-9 at 0.25 s, 2e-6 at 0.28 s).
+    #[test]
+    fn halved_steps_equal_the_run_of_the_half_step() {
+        let model = Model::default_model();
+        let half = SolverOptions {
+            step: 0.5e-4,
+            ..SolverOptions::default()
+        };
+        let mut reference = Simulator::new(&model, half).unwrap();
+        let mut halved = Simulator::new(&model, SolverOptions::default()).unwrap();
+        reference.initialize(2000.0, rattling_torque(0.0)).unwrap();
+        halved.initialize(2000.0, rattling_torque(0.0)).unwrap();
+        for k in 0..4400 {
+            let torque = rattling_torque(k as f64 * 0.5e-4);
+            reference.step(torque).unwrap();
+            halved.step_by(torque, 0.5e-4).unwrap();
+        }
+        assert!(reference.switches() > 10, "the gears begin to rattle");
+        assert_eq!(reference.switches(), halved.switches());
+        assert_eq!(halved.steps(), 0);
+        assert!((halved.time() - 0.22).abs() < 1e-12, "{}", halved.time());
+        let mut worst: f64 = 0.0;
+        for dof in 0..reference.assembly().dofs.len() {
+            let (a, b) = (reference.speed(dof), halved.speed(dof));
+            worst = worst.max((a - b).abs() / a.abs().max(1.0));
+        }
+        assert!(worst < 1e-10, "speeds differ by {worst:e} relative");
+        // The partial time survives a snapshot and its bytes.
+        let bytes = halved.snapshot().to_bytes();
+        let mut restored = Simulator::new(&model, SolverOptions::default()).unwrap();
+        restored
+            .restore(&super::SimulatorState::from_bytes(&bytes).unwrap())
+            .unwrap();
+        assert_eq!(restored.time().to_bits(), halved.time().to_bits());
+    }
+
+    #[test]
+    fn a_step_length_outside_the_internal_step_is_refused() {
+        let model = Model::default_model();
+        let mut s = Simulator::new(&model, SolverOptions::default()).unwrap();
+        s.initialize(2000.0, 60.0).unwrap();
+        for length in [0.0, -1e-5, 1.5e-4, f64::NAN] {
+            let e = s.step_by(60.0, length).unwrap_err().to_string();
+            assert!(
+                e.contains("must be positive and at most the internal step 0.0001 s"),
+                "{length}: {e}"
+            );
+        }
+        assert_eq!(s.time(), 0.0);
     }
 
     /// The step dispatched to the processor's widest instruction set gives the numbers of the

@@ -8,13 +8,14 @@
 //! step: empty, or (version 4) the linearization of the smooth forces `[w_a; g'(w_a); g(w_a)]`
 //! and the rates of the last three steps `[w_k; w_k-1; w_k-2]`, (version 3) the linearization
 //! alone, (version 2) the last rates and slopes `[w; g']`, which the simulator linearizes at
-//! `w` on restore. Version 1 buffers are read with an empty predictor.
+//! `w` on restore, and (from version 5) the time of shortened steps. Version 1 buffers are read
+//! with an empty predictor, versions before 5 with no shortened steps.
 
 use super::TransientError;
 use crate::laws::{ClutchSide, ClutchState, MeshState, State};
 
 const MAGIC: &[u8; 4] = b"DLSS";
-const VERSION: u32 = 4;
+const VERSION: u32 = 5;
 
 /// A copy of a [`super::Simulator`]'s dynamic state (the cached bases are not part of it: they
 /// are rebuilt identically from the configuration).
@@ -24,6 +25,8 @@ pub struct SimulatorState {
     pub(super) couplings: u32,
     pub(super) initialized: bool,
     pub(super) steps: u64,
+    /// The time of shortened steps (from version 5; 0 before).
+    pub(super) partial_time: f64,
     pub(super) torque: f64,
     pub(super) switches: u64,
     pub(super) configuration: Vec<State>,
@@ -146,6 +149,7 @@ impl SimulatorState {
             p.extend_from_slice(&x.to_bits().to_le_bytes());
         }
         put_vec(&mut p, &self.predictor);
+        p.extend_from_slice(&self.partial_time.to_bits().to_le_bytes());
         let mut out = Vec::with_capacity(p.len() + 24);
         out.extend_from_slice(MAGIC);
         out.extend_from_slice(&VERSION.to_le_bytes());
@@ -203,6 +207,7 @@ impl SimulatorState {
             *e = r.f64()?;
         }
         let predictor = if version >= 2 { r.vec()? } else { Vec::new() };
+        let partial_time = if version >= 5 { r.f64()? } else { 0.0 };
         if r.at != r.bytes.len() {
             return Err(bad("trailing bytes in the payload"));
         }
@@ -211,6 +216,7 @@ impl SimulatorState {
             couplings,
             initialized,
             steps,
+            partial_time,
             torque,
             switches,
             configuration,
@@ -228,12 +234,13 @@ impl SimulatorState {
 mod tests {
     use super::*;
 
-    fn sample(predictor: Vec<f64>) -> SimulatorState {
+    fn sample(predictor: Vec<f64>, partial_time: f64) -> SimulatorState {
         SimulatorState {
             reduced_dim: 3,
             couplings: 1,
             initialized: true,
             steps: 7,
+            partial_time,
             torque: 12.5,
             switches: 2,
             configuration: vec![State::Mesh(MeshState::Open)],
@@ -246,20 +253,35 @@ mod tests {
         }
     }
 
+    /// A buffer of an older `version` around `payload`.
+    fn framed(version: u32, payload: &[u8]) -> Vec<u8> {
+        let mut b = Vec::new();
+        b.extend_from_slice(MAGIC);
+        b.extend_from_slice(&version.to_le_bytes());
+        b.extend_from_slice(&(payload.len() as u64).to_le_bytes());
+        b.extend_from_slice(payload);
+        let sum = fnv1a(&b);
+        b.extend_from_slice(&sum.to_le_bytes());
+        b
+    }
+
     #[test]
-    fn states_round_trip_and_version_1_reads_with_an_empty_predictor() {
-        let s = sample(vec![0.25, 4.0]);
+    fn states_round_trip_and_older_versions_read_with_their_defaults() {
+        let s = sample(vec![0.25, 4.0], 2.5e-5);
         assert_eq!(SimulatorState::from_bytes(&s.to_bytes()).unwrap(), s);
-        // A version 1 buffer: the same payload without the predictor vector.
-        let v2 = sample(Vec::new()).to_bytes();
-        let payload = &v2[16..v2.len() - 8 - 4];
-        let mut v1 = Vec::new();
-        v1.extend_from_slice(MAGIC);
-        v1.extend_from_slice(&1u32.to_le_bytes());
-        v1.extend_from_slice(&(payload.len() as u64).to_le_bytes());
-        v1.extend_from_slice(payload);
-        let sum = fnv1a(&v1);
-        v1.extend_from_slice(&sum.to_le_bytes());
-        assert_eq!(SimulatorState::from_bytes(&v1).unwrap(), sample(Vec::new()));
+        // Version 4: the same payload without the partial time (read as 0).
+        let v5 = sample(vec![0.25, 4.0], 0.0).to_bytes();
+        let v4 = framed(4, &v5[16..v5.len() - 8 - 8]);
+        assert_eq!(
+            SimulatorState::from_bytes(&v4).unwrap(),
+            sample(vec![0.25, 4.0], 0.0)
+        );
+        // Version 1: without the predictor vector either (read as empty).
+        let v5 = sample(Vec::new(), 0.0).to_bytes();
+        let v1 = framed(1, &v5[16..v5.len() - 8 - 8 - 4]);
+        assert_eq!(
+            SimulatorState::from_bytes(&v1).unwrap(),
+            sample(Vec::new(), 0.0)
+        );
     }
 }

@@ -31,9 +31,9 @@ def test_nan_and_inf_input(fmu):
         inst.close()
 
 
-def test_non_positive_and_non_multiple_steps(fmu):
+def test_non_positive_steps(fmu):
     for h, words in ((0.0, "must be positive"), (-1e-3, "must be positive"),
-                     (1.5e-4, "multiple of the internal step")):
+                     (float("nan"), "must be positive")):
         inst = started(fmu)
         expect_error(inst, lambda: inst.step(0.0, h), "communicationStepSize", words)
         inst.close()

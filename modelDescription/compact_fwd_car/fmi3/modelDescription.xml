@@ -194,7 +194,7 @@
     <Float64 name="road_load[1].aero" valueReference="122" description="Field &apos;aero&apos; of the road load on node &apos;vehicle&apos;" causality="parameter" variability="fixed" initial="exact" unit="N.s2/m2" start="0.38"/>
     <Float64 name="solver.modal_damping" valueReference="123" description="Damping ratio on every elastic mode (rigid-body modes undamped)" causality="parameter" variability="fixed" initial="exact" start="0.06"/>
     <Int32 name="solver.modes" valueReference="124" description="Number of retained modes (pseudo-modal solver)" causality="parameter" variability="fixed" initial="exact" start="20"/>
-    <Float64 name="solver.step" valueReference="125" description="Internal integration step; communication steps must be multiples of it" causality="parameter" variability="fixed" initial="exact" unit="s" start="0.0001"/>
+    <Float64 name="solver.step" valueReference="125" description="Internal integration step (the last of a communication step that is not a multiple of it is shortened)" causality="parameter" variability="fixed" initial="exact" unit="s" start="0.0001"/>
     <Float64 name="initial_rpm" valueReference="126" description="Engine speed at the start (rigid-body motion at kinematically consistent speeds)" causality="parameter" variability="fixed" initial="exact" unit="rpm" start="1000"/>
   </ModelVariables>
   <ModelStructure>

@@ -102,7 +102,7 @@
     <Float64 name="countershaft_bearings.viscous" valueReference="49" description="Field &apos;viscous&apos; of drag &apos;countershaft_bearings&apos;" causality="parameter" variability="fixed" initial="exact" unit="N.m.s/rad" start="0.005"/>
     <Float64 name="solver.modal_damping" valueReference="50" description="Damping ratio on every elastic mode (rigid-body modes undamped)" causality="parameter" variability="fixed" initial="exact" start="0.06"/>
     <Int32 name="solver.modes" valueReference="51" description="Number of retained modes (pseudo-modal solver)" causality="parameter" variability="fixed" initial="exact" start="20"/>
-    <Float64 name="solver.step" valueReference="52" description="Internal integration step; communication steps must be multiples of it" causality="parameter" variability="fixed" initial="exact" unit="s" start="0.0001"/>
+    <Float64 name="solver.step" valueReference="52" description="Internal integration step (the last of a communication step that is not a multiple of it is shortened)" causality="parameter" variability="fixed" initial="exact" unit="s" start="0.0001"/>
     <Float64 name="initial_rpm" valueReference="53" description="Engine speed at the start (rigid-body motion at kinematically consistent speeds)" causality="parameter" variability="fixed" initial="exact" unit="rpm" start="1000"/>
   </ModelVariables>
   <ModelStructure>

@@ -566,7 +566,7 @@
     <ScalarVariable name="solver.modes" valueReference="169" description="Number of retained modes (pseudo-modal solver)" causality="parameter" variability="fixed" initial="exact">
       <Integer start="20"/>
     </ScalarVariable>
-    <ScalarVariable name="solver.step" valueReference="170" description="Internal integration step; communication steps must be multiples of it" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="solver.step" valueReference="170" description="Internal integration step (the last of a communication step that is not a multiple of it is shortened)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="s" start="0.0001"/>
     </ScalarVariable>
     <ScalarVariable name="initial_rpm" valueReference="171" description="Engine speed at the start (rigid-body motion at kinematically consistent speeds)" causality="parameter" variability="fixed" initial="exact">

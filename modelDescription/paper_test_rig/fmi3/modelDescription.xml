@@ -226,7 +226,7 @@
     <Float64 name="filter_shaft.shear_modulus" valueReference="167" description="Field &apos;shear_modulus&apos; of shaft &apos;filter_shaft&apos;" causality="parameter" variability="fixed" initial="exact" unit="Pa" start="80000000000"/>
     <Float64 name="solver.modal_damping" valueReference="168" description="Damping ratio on every elastic mode (rigid-body modes undamped)" causality="parameter" variability="fixed" initial="exact" start="0.06"/>
     <Int32 name="solver.modes" valueReference="169" description="Number of retained modes (pseudo-modal solver)" causality="parameter" variability="fixed" initial="exact" start="20"/>
-    <Float64 name="solver.step" valueReference="170" description="Internal integration step; communication steps must be multiples of it" causality="parameter" variability="fixed" initial="exact" unit="s" start="0.0001"/>
+    <Float64 name="solver.step" valueReference="170" description="Internal integration step (the last of a communication step that is not a multiple of it is shortened)" causality="parameter" variability="fixed" initial="exact" unit="s" start="0.0001"/>
     <Float64 name="initial_rpm" valueReference="171" description="Engine speed at the start (rigid-body motion at kinematically consistent speeds)" causality="parameter" variability="fixed" initial="exact" unit="rpm" start="1000"/>
   </ModelVariables>
   <ModelStructure>
