@@ -440,7 +440,22 @@ pub(crate) mod fmu_state {
     ) -> Result<Status, SlaveError> {
         // SAFETY: a single writable handle by the contract.
         let handle = unsafe { slice_mut(handle, 1) }.ok_or_else(|| null_argument(handle_name))?;
-        store(handle, i.slave.snapshot())
+        store(handle, i.slave.snapshot().with_mode(i.phase))
+    }
+
+    /// The phase a restored state puts the instance in: the one it was captured in (as the
+    /// Reference FMUs do: a state taken in initialization mode restores into it), except Error
+    /// (restoring a state is the way out of it) and states without a recorded phase (format
+    /// version 1) or with one that does not fit whether they had left initialization: then
+    /// StepComplete when they had, else Instantiated.
+    fn restored_phase(recorded: u32, initialized: bool) -> u32 {
+        use phase::*;
+        match recorded {
+            INSTANTIATED | INITIALIZATION if !initialized => recorded,
+            STEP_COMPLETE | STEP_FAILED | TERMINATED if initialized => recorded,
+            _ if initialized => STEP_COMPLETE,
+            _ => INSTANTIATED,
+        }
     }
 
     /// Restores a state and the phase that goes with it.
@@ -451,11 +466,7 @@ pub(crate) mod fmu_state {
         // SAFETY: a live state by the contract (magic-checked).
         let s = unsafe { FmuStateBox::get(state) }?;
         i.slave.restore(&s.state)?;
-        i.phase = if i.slave.is_initialized() {
-            phase::STEP_COMPLETE
-        } else {
-            phase::INSTANTIATED
-        };
+        i.phase = restored_phase(s.state.mode(), i.slave.is_initialized());
         i.last_successful_time = i.slave.time();
         Ok(Status::Ok)
     }

@@ -163,6 +163,12 @@ pub struct SlaveState {
     steps: u64,
     /// The time of shortened internal steps (format version 2; 0 before).
     partial_time: f64,
+    /// The importer-facing mode the state was captured in, as the FMI layer numbers its
+    /// phases (opaque here; format version 2; 0, unknown, before).
+    mode: u32,
+    /// Whether initialization mode had been left (format version 2; before, whether there
+    /// is an engine state).
+    initialized: bool,
     engine: Option<SimulatorState>,
 }
 
@@ -177,6 +183,16 @@ pub fn fnv1a64(data: &[u8], seed: u64) -> u64 {
 }
 
 impl SlaveState {
+    /// The mode recorded with [`SlaveState::with_mode`] (0: none).
+    pub fn mode(&self) -> u32 {
+        self.mode
+    }
+
+    /// The state with the importer-facing mode it was captured in.
+    pub fn with_mode(self, mode: u32) -> SlaveState {
+        SlaveState { mode, ..self }
+    }
+
     /// Versioned byte form: magic, version, fields, engine state, FNV-1a checksum.
     pub fn to_bytes(&self) -> Vec<u8> {
         let mut b = Vec::new();
@@ -190,6 +206,8 @@ impl SlaveState {
         b.extend_from_slice(&self.start_time.to_le_bytes());
         b.extend_from_slice(&self.steps.to_le_bytes());
         b.extend_from_slice(&self.partial_time.to_le_bytes());
+        b.extend_from_slice(&self.mode.to_le_bytes());
+        b.push(u8::from(self.initialized));
         match &self.engine {
             Some(e) => {
                 let bytes = e.to_bytes();
@@ -230,7 +248,18 @@ impl SlaveState {
         let input = r.f64()?;
         let start_time = r.f64()?;
         let steps = r.u64()?;
-        let partial_time = if version >= 2 { r.f64()? } else { 0.0 };
+        let (partial_time, mode, initialized) = if version >= 2 {
+            let partial_time = r.f64()?;
+            let mode = u32::from_le_bytes(r.take(4)?.try_into().expect("4 bytes"));
+            let initialized = match r.take(1)?[0] {
+                0 => false,
+                1 => true,
+                _ => return Err(bad("bad initialization flag")),
+            };
+            (partial_time, mode, Some(initialized))
+        } else {
+            (0.0, 0, None)
+        };
         let engine = match r.take(1)?[0] {
             0 => None,
             1 => {
@@ -249,6 +278,8 @@ impl SlaveState {
             start_time,
             steps,
             partial_time,
+            mode,
+            initialized: initialized.unwrap_or(engine.is_some()),
             engine,
         })
     }
@@ -667,6 +698,8 @@ impl Slave {
             start_time: self.start_time,
             steps: self.steps,
             partial_time: self.partial_time,
+            mode: 0,
+            initialized: self.initialized,
             engine: if self.dirty {
                 None
             } else {
@@ -698,7 +731,7 @@ impl Slave {
                 self.ensure_engine()?.restore(e)?;
                 self.steps = s.steps;
                 self.partial_time = s.partial_time;
-                self.initialized = true;
+                self.initialized = s.initialized;
             }
             None => {
                 self.engine = None;
@@ -711,7 +744,7 @@ impl Slave {
         Ok(())
     }
 
-    /// True after initialization (an engine state exists).
+    /// True once initialization mode has been left (an engine state exists).
     pub fn is_initialized(&self) -> bool {
         self.initialized
     }
@@ -729,6 +762,8 @@ mod tests {
             start_time: 0.0,
             steps: 7,
             partial_time: 5e-5,
+            mode: 2,
+            initialized: false,
             engine: None,
         };
         let b = s.to_bytes();
@@ -739,5 +774,19 @@ mod tests {
             assert!(SlaveState::from_bytes(&c).is_err(), "flip at {i} accepted");
         }
         assert!(SlaveState::from_bytes(&b[..b.len() - 3]).is_err());
+        // Version 1: no partial time, mode or initialization flag (read as 0, 0 and whether
+        // there is an engine state).
+        let fields = 8 + 4 + 8 + 2 * 8 + 8 + 8 + 8; // magic, version, count, params, input, start, steps
+        let mut v1 = b[..fields].to_vec();
+        v1[8..12].copy_from_slice(&1u32.to_le_bytes());
+        v1.extend_from_slice(&b[fields + 8 + 4 + 1..b.len() - 8]);
+        let sum = fnv1a64(&v1, 0xcbf2_9ce4_8422_2325);
+        v1.extend_from_slice(&sum.to_le_bytes());
+        let expected = SlaveState {
+            partial_time: 0.0,
+            mode: 0,
+            ..s
+        };
+        assert_eq!(SlaveState::from_bytes(&v1).unwrap(), expected);
     }
 }

@@ -204,6 +204,35 @@ def test_fmu_state_replays_bit_exactly(fmu):
     a.close()
 
 
+def test_a_state_taken_in_initialization_mode_restores_into_it(fmu):
+    """The FMU state records the mode it was taken in: restored, the instance is in
+    initialization mode again (exitInitializationMode is legal, the input set there counts),
+    as after the first enterInitializationMode."""
+    a = instance(fmu)
+    a.enter({"initial_rpm": 2000.0}, torque=30.0)
+    a.get("flywheel.speed")  # an output read in initialization mode builds the engine
+    state = a.get_state()
+    blob = a.serialize(state)
+    a.exit()
+    first, _ = run(a, 0.0, 100)
+    a.set_state(state)
+    a.exit()  # illegal in StepComplete, where a restored state used to put the instance
+    second, _ = run(a, 0.0, 100)
+    assert np.array_equal(first, second)
+    a.set_state(a.deserialize(blob))
+    a.set("engine_torque", 60.0)  # the initial state is built under this torque instead
+    a.exit()
+    third, _ = run(a, 0.0, 100)
+    assert not a.errors()
+    a.close()
+    b = instance(fmu)
+    b.start({"initial_rpm": 2000.0}, torque=60.0)
+    straight, _ = run(b, 0.0, 100)
+    b.close()
+    assert np.array_equal(third, straight)
+    assert not np.allclose(third, first)
+
+
 def test_two_instances_are_independent(fmu):
     solo = instance(fmu, "solo")
     solo.start({"vehicle.mass": 1500.0})
