@@ -8,7 +8,9 @@
 pub mod import;
 
 use driveline::fmi::variables::{Causality, UNITS, VarType, VariableTable};
-use driveline::fmi::{MODEL_IDENTIFIER, instantiation_token, slave::DEFAULT_INITIAL_RPM};
+use driveline::fmi::{
+    LOG_CATEGORIES, MODEL_IDENTIFIER, instantiation_token, slave::DEFAULT_INITIAL_RPM,
+};
 use driveline::model::Model;
 use driveline::transient::SolverOptions;
 use quick_xml::Writer;
@@ -122,17 +124,6 @@ fn num(x: f64) -> String {
 pub fn variable_table(model: &Model) -> VariableTable {
     VariableTable::new(model, &SolverOptions::default(), DEFAULT_INITIAL_RPM)
 }
-
-const LOG_CATEGORIES: [(&str, &str); 5] = [
-    ("logStatusWarning", "Warnings"),
-    ("logStatusDiscard", "Steps that could not be completed"),
-    (
-        "logStatusError",
-        "Errors: bad input, wrong call sequence, invalid parameters",
-    ),
-    ("logStatusFatal", "Internal errors"),
-    ("logAll", "Debug messages"),
-];
 
 /// `modelDescription.xml` of `model` (whose file text is `model_text`); `date` is the
 /// `generationDateAndTime` (omitted when `None`, as in the checked-in descriptions).

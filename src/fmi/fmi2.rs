@@ -5,7 +5,7 @@
 use super::slave::{SlaveError, Status};
 use super::variables::VarType;
 use super::{
-    Call, Fmi2Logger, Instance, Logger, c_str, fmu_state, guard, instantiate_slave,
+    Call, Fmi2Logger, Instance, Logger, c_str, category_names, fmu_state, guard, instantiate_slave,
     log_without_instance, null_argument, path_from_file_uri, phase, slice, slice_mut,
 };
 use std::ffi::{c_char, c_int, c_uint, c_void};
@@ -120,21 +120,24 @@ pub unsafe extern "C" fn fmi2FreeInstance(c: Component) {
     }
 }
 
-/// `fmi2SetDebugLogging`.
+/// `fmi2SetDebugLogging`: debug logging and the log categories ([`super::Instance::set_debug_logging`]).
 #[unsafe(no_mangle)]
 pub extern "C" fn fmi2SetDebugLogging(
     c: Component,
     logging_on: Fmi2Boolean,
-    _n: usize,
-    _categories: *const *const c_char,
+    n: usize,
+    categories: *const *const c_char,
 ) -> Fmi2Status {
     with(c, Call::SetDebugLogging, "fmi2SetDebugLogging", |i| {
-        i.set_logging(logging_on != 0);
+        // SAFETY: `n` category strings by the contract.
+        let names = unsafe { category_names(n, categories) }?;
+        i.set_debug_logging(logging_on != 0, &names)?;
         Ok(Status::Ok)
     })
 }
 
-/// `fmi2SetupExperiment`: the start time; tolerance and stop time are not used.
+/// `fmi2SetupExperiment`: the start time and the stop time (no step goes past it); the
+/// tolerance is not used (fixed internal step).
 #[unsafe(no_mangle)]
 pub extern "C" fn fmi2SetupExperiment(
     c: Component,

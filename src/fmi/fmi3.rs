@@ -6,7 +6,7 @@
 use super::slave::{SlaveError, Status};
 use super::variables::VarType;
 use super::{
-    Call, Fmi3Logger, Instance, Logger, c_str, fmu_state, guard, instantiate_slave,
+    Call, Fmi3Logger, Instance, Logger, c_str, category_names, fmu_state, guard, instantiate_slave,
     log_without_instance, null_argument, phase, slice, slice_mut,
 };
 use std::ffi::{c_char, c_int, c_uint, c_void};
@@ -174,21 +174,24 @@ pub unsafe extern "C" fn fmi3FreeInstance(c: Inst) {
     }
 }
 
-/// `fmi3SetDebugLogging`.
+/// `fmi3SetDebugLogging`: debug logging and the log categories ([`super::Instance::set_debug_logging`]).
 #[unsafe(no_mangle)]
 pub extern "C" fn fmi3SetDebugLogging(
     c: Inst,
     logging_on: bool,
-    _n: usize,
-    _categories: *const *const c_char,
+    n: usize,
+    categories: *const *const c_char,
 ) -> Fmi3Status {
     with(c, Call::SetDebugLogging, "fmi3SetDebugLogging", |i| {
-        i.set_logging(logging_on);
+        // SAFETY: `n` category strings by the contract.
+        let names = unsafe { category_names(n, categories) }?;
+        i.set_debug_logging(logging_on, &names)?;
         Ok(Status::Ok)
     })
 }
 
-/// `fmi3EnterInitializationMode`: the start time; tolerance and stop time are not used.
+/// `fmi3EnterInitializationMode`: the start time and the stop time (no step goes past it); the
+/// tolerance is not used (fixed internal step).
 #[unsafe(no_mangle)]
 pub extern "C" fn fmi3EnterInitializationMode(
     c: Inst,

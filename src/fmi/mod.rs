@@ -25,6 +25,19 @@ use variables::VariableTable;
 /// The model identifier: the name of the shared library and of the FMI archive.
 pub const MODEL_IDENTIFIER: &str = "Driveline";
 
+/// The log categories (`LogCategories` of the model description) and their descriptions,
+/// indexed by the [`Status`] of the messages they carry (OK: debug messages).
+pub const LOG_CATEGORIES: [(&str, &str); 5] = [
+    ("logAll", "Debug messages"),
+    ("logStatusWarning", "Warnings"),
+    ("logStatusDiscard", "Steps that could not be completed"),
+    (
+        "logStatusError",
+        "Errors: bad input, wrong call sequence, invalid parameters",
+    ),
+    ("logStatusFatal", "Internal errors"),
+];
+
 /// File names of the model inside the FMU's `resources/` folder, tried in order.
 pub const RESOURCE_MODEL_FILES: [&str; 2] = ["model.toml", "model.json"];
 
@@ -185,6 +198,8 @@ pub(crate) struct Instance {
     name: CString,
     logger: Logger,
     logging_on: bool,
+    /// The log categories enabled, by [`LOG_CATEGORIES`] index (all at instantiation).
+    categories: [bool; 5],
     pub(crate) phase: u32,
     pub(crate) slave: Slave,
     /// Time of the last completed internal step (FMI 2 `fmi2LastSuccessfulTime`).
@@ -202,18 +217,21 @@ impl Instance {
             name: c_string(name),
             logger,
             logging_on,
+            categories: [true; 5],
             phase: phase::INSTANTIATED,
             slave,
             last_successful_time: 0.0,
         }
     }
 
-    /// Sends a message to the importer's logger. FMI 2: statuses Warning and worse always, OK
-    /// only when debug logging is on. FMI 3: nothing when logging is off ("any logging is
-    /// disabled and the logMessage callback function is not called").
+    /// Sends a message to the importer's logger when its category is enabled. FMI 2: statuses
+    /// Warning and worse also with debug logging off, OK only when it is on. FMI 3: nothing
+    /// when logging is off ("any logging is disabled and the logMessage callback function is
+    /// not called").
     pub(crate) fn log(&self, status: Status, message: &str) {
         let fmi3 = matches!(self.logger, Logger::Fmi3(..));
-        if !self.logging_on && (status == Status::Ok || fmi3) {
+        if !self.categories[status as usize] || (!self.logging_on && (status == Status::Ok || fmi3))
+        {
             return;
         }
         send_log(&self.logger, &self.name, status, message);
@@ -239,20 +257,62 @@ impl Instance {
         })
     }
 
-    pub(crate) fn set_logging(&mut self, on: bool) {
-        self.logging_on = on;
+    /// `fmi2SetDebugLogging` / `fmi3SetDebugLogging` with the category names: none, logging
+    /// on or off with every category enabled; on with names, only those categories enabled;
+    /// off with names, those disabled and the others kept. An unknown name changes nothing
+    /// and is an error naming it and the known ones.
+    pub(crate) fn set_debug_logging(&mut self, on: bool, names: &[&str]) -> Result<(), SlaveError> {
+        let mut listed = [false; 5];
+        for name in names {
+            let Some(k) = LOG_CATEGORIES.iter().position(|(c, _)| c == name) else {
+                let known: Vec<&str> = LOG_CATEGORIES.iter().map(|(c, _)| *c).collect();
+                return Err(SlaveError::BadArgument(format!(
+                    "unknown log category '{name}' (this FMU has {})",
+                    known.join(", ")
+                )));
+            };
+            listed[k] = true;
+        }
+        if names.is_empty() {
+            self.logging_on = on;
+            self.categories = [true; 5];
+        } else if on {
+            self.logging_on = true;
+            self.categories = listed;
+        } else {
+            for (enabled, listed) in self.categories.iter_mut().zip(listed) {
+                *enabled &= !listed;
+            }
+        }
+        Ok(())
     }
+}
+
+/// The category names of a `SetDebugLogging` call (`n` C strings at `categories`).
+///
+/// # Safety
+/// `categories` is null or points to `n` pointers, each null or a NUL-terminated string.
+pub(crate) unsafe fn category_names<'a>(
+    n: usize,
+    categories: *const *const c_char,
+) -> Result<Vec<&'a str>, SlaveError> {
+    // SAFETY: `n` pointers by the contract.
+    let pointers = unsafe { slice(categories, n) }.ok_or_else(|| null_argument("categories"))?;
+    pointers
+        .iter()
+        .enumerate()
+        .map(|(k, &p)| {
+            // SAFETY: null or NUL-terminated by the contract.
+            unsafe { c_str(p) }.ok_or_else(|| {
+                SlaveError::BadArgument(format!("categories[{k}] is null or not UTF-8"))
+            })
+        })
+        .collect()
 }
 
 /// Calls the importer's logger with a category derived from the status.
 pub(crate) fn send_log(logger: &Logger, name: &CString, status: Status, message: &str) {
-    let category = c_string(match status {
-        Status::Ok => "logAll",
-        Status::Warning => "logStatusWarning",
-        Status::Discard => "logStatusDiscard",
-        Status::Error => "logStatusError",
-        Status::Fatal => "logStatusFatal",
-    });
+    let category = c_string(LOG_CATEGORIES[status as usize].0);
     match *logger {
         Logger::Fmi2(Some(cb), env) => {
             // The message goes through printf-style formatting: escape '%'.

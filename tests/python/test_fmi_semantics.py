@@ -178,3 +178,29 @@ def test_fmi3_with_logging_off_never_calls_the_logger(fmu3):
         inst.step(0.5, 1e-3)
     assert inst.messages == []
     inst.fmu.freeInstance()  # no fmi3Terminate in the Error state
+
+
+@pytest.mark.parametrize("logging_on, names", [(True, ["logStatusError"]),
+                                               (False, ["logStatusWarning"])])
+def test_log_categories_select_the_messages(fmu, logging_on, names):
+    """Only the errors (on, the error category listed), or everything but the warnings (off,
+    the warning category listed): the engine's warning at exitInitializationMode is not
+    logged (its status still Warning), a refused input still is."""
+    inst = instance(fmu)
+    inst.fmu.setDebugLogging(logging_on, names)
+    inst.enter({"initial_rpm": 2000.0}, torque=40.0)
+    assert inst.exit() == 1
+    assert not [m for m in inst.messages if m[0] == 1], inst.messages
+    with pytest.raises(FMICallException):
+        inst.set("engine_torque", math.nan)
+    assert any("engine_torque" in m[2] and m[1] == "logStatusError" for m in inst.errors())
+    inst.close()
+
+
+def test_an_unknown_log_category_is_refused_by_name(fmu):
+    inst = instance(fmu)
+    with pytest.raises(FMICallException):
+        inst.fmu.setDebugLogging(True, ["logStatusWarning", "logEvents"])
+    text = " ".join(m[2] for m in inst.errors())
+    assert "unknown log category 'logEvents'" in text and "logStatusError" in text, text
+    inst.close()

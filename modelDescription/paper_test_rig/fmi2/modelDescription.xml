@@ -48,11 +48,11 @@
     </Unit>
   </UnitDefinitions>
   <LogCategories>
+    <Category name="logAll" description="Debug messages"/>
     <Category name="logStatusWarning" description="Warnings"/>
     <Category name="logStatusDiscard" description="Steps that could not be completed"/>
     <Category name="logStatusError" description="Errors: bad input, wrong call sequence, invalid parameters"/>
     <Category name="logStatusFatal" description="Internal errors"/>
-    <Category name="logAll" description="Debug messages"/>
   </LogCategories>
   <DefaultExperiment startTime="0" stopTime="1" stepSize="0.001"/>
   <ModelVariables>
