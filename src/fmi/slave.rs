@@ -7,8 +7,9 @@
 //! `solver.step` that fit in `h` with the input torque held, and a shortened last one for the
 //! rest when `h` is not a multiple of the internal step within 1e-9 relative (a Newmark step of
 //! that length, with its own operator: the rest of a step after a switch is taken the same
-//! way). A step past the stop time the importer defined is refused. A step that fails part way (the
-//! engine's iteration, or a state no longer finite) is rolled back: the slave stays at `t`.
+//! way). A step past the stop time the importer defined is refused. A step that fails part
+//! way (the engine's iteration, or a state no longer finite) is rolled back: the slave stays at
+//! `t`.
 #![forbid(unsafe_code)]
 
 use super::variables::{Binding, Causality, Param, VarType, VariableTable, apply_parameters};
@@ -320,8 +321,9 @@ pub struct Slave {
     /// Current value of every variable (parameters as set, input as set; outputs unused).
     values: Vec<f64>,
     start_time: f64,
-    /// Full internal steps and the time of shortened ones since initialization.
+    /// Full internal steps since initialization.
     steps: u64,
+    /// The time of shortened internal steps since initialization, s.
     partial_time: f64,
     engine: Option<Simulator>,
     /// Parameters changed since the engine was built.
