@@ -2,14 +2,14 @@
 //! [`variables`] table, and thin FMI 2.0 and FMI 3.0 C-ABI layers (`fmi2`, `fmi3`) exported
 //! from the `cdylib`. This module tree is the only place of the crate with `unsafe`.
 //!
-//! Call flow (like the Reference-FMUs): an exported `fmi2DoStep`/`fmi3DoStep` calls [`guard`]
-//! with the value of the one allowed-state table ([`Call::allowed`]); the guard checks the
+//! Call flow (like the Reference-FMUs): an exported `fmi2DoStep`/`fmi3DoStep` calls `guard`
+//! with the value of the one allowed-state table (`Call::allowed`); the guard checks the
 //! instance pointer, the state, runs the body under `catch_unwind`, maps a [`SlaveError`] to a
 //! [`Status`] through [`SlaveError::status`] (the one mapping), logs it through the importer's
 //! callback and escalates the instance state (Error -> `ERROR`, a panic -> Fatal). The body
 //! converts the C arguments and calls [`slave::Slave`], which owns the model, the parameter
 //! values and the [`crate::transient::Simulator`]. No global mutable state: everything lives
-//! in the boxed [`Instance`] the importer holds.
+//! in the boxed `Instance` the importer holds.
 
 mod fmi2;
 mod fmi3;

@@ -24,7 +24,7 @@ pub(crate) fn fast_length(n: usize) -> usize {
     best
 }
 
-/// Analytic signal x + i H[x] of a real record by FFT: the spectrum is kept at DC and Nyquist,
+/// Analytic signal x + i H\[x\] of a real record by FFT: the spectrum is kept at DC and Nyquist,
 /// doubled at positive and zeroed at negative frequencies.
 ///
 /// The record is taken as one period of a periodic signal (no padding), so a sinusoid with a

@@ -3,7 +3,7 @@
 
 use super::error::SignalError;
 
-/// A shaft angle theta(t) [rad] and speed omega(t) = theta'(t) [rad/s] between sampled instants.
+/// A shaft angle theta(t) \[rad\] and speed omega(t) = theta'(t) \[rad/s\] between sampled instants.
 ///
 /// Built from samples by a natural cubic spline: of the speed (the angle is then its exact
 /// integral, a quartic on each interval, starting at 0 rad) or of the angle (the speed is then
@@ -102,7 +102,7 @@ fn poly_derivative(c: &[f64; 5], s: f64) -> f64 {
 }
 
 impl AngleHistory {
-    /// Builds the history from sampled speed [rad/s] at instants `time` [s]; the angle starts at
+    /// Builds the history from sampled speed \[rad/s\] at instants `time` \[s\]; the angle starts at
     /// 0 rad at `time[0]`. Needs at least 2 samples, finite, with strictly increasing time.
     pub fn from_speed(time: &[f64], speed: &[f64]) -> Result<Self, SignalError> {
         check_samples(time, speed, 2)?;
@@ -123,7 +123,7 @@ impl AngleHistory {
         })
     }
 
-    /// Builds the history from sampled angle [rad] at instants `time` [s]. Needs at least 2
+    /// Builds the history from sampled angle \[rad\] at instants `time` \[s\]. Needs at least 2
     /// samples, finite, with strictly increasing time.
     pub fn from_angle(time: &[f64], angle: &[f64]) -> Result<Self, SignalError> {
         check_samples(time, angle, 2)?;
@@ -189,7 +189,7 @@ impl AngleHistory {
         i
     }
 
-    /// Angle [rad] and speed [rad/s] at `t`; `hint` is a search start carried between calls
+    /// Angle \[rad\] and speed \[rad/s\] at `t`; `hint` is a search start carried between calls
     /// (start with 0; calls at increasing times cost O(1) each). Times outside the record are
     /// extrapolated by the end polynomials.
     pub fn angle_and_speed(&self, t: f64, hint: &mut usize) -> (f64, f64) {
@@ -198,8 +198,8 @@ impl AngleHistory {
         (poly(&self.coef[i], s), poly_derivative(&self.coef[i], s))
     }
 
-    /// The instant [s] at which the angle reaches `angle` (clamped to the record), with the speed
-    /// there [rad/s]; `hint` is an interval index carried between calls at increasing angles.
+    /// The instant \[s\] at which the angle reaches `angle` (clamped to the record), with the speed
+    /// there \[rad/s\]; `hint` is an interval index carried between calls at increasing angles.
     /// Needs an angle that increases strictly at the samples (see [`Self::first_non_increasing`]).
     pub fn time_at_angle(&self, angle: f64, hint: &mut usize) -> (f64, f64) {
         let last = self.coef.len() - 1;

@@ -52,12 +52,12 @@ const TIME_STEP_TOLERANCE: f64 = 0.01;
 pub struct IasOptions {
     /// Number of teeth Z of the wheel (carrier periods per revolution), >= 1.
     pub teeth: usize,
-    /// Lowest and highest tooth-passing frequency [Hz] that the record covers (Z rpm / 60 at
+    /// Lowest and highest tooth-passing frequency \[Hz\] that the record covers (Z rpm / 60 at
     /// the lowest and highest speed). `None`: estimated from the spectrum as the contiguous
     /// region around the strongest peak whose power stays above 1e-3 of the peak (and 10 x the
     /// median); give it when the probe's harmonics are stronger than its fundamental.
     pub carrier_range: Option<(f64, f64)>,
-    /// Bandwidth [Hz] of the speed fluctuation to keep: the pass band is the carrier range
+    /// Bandwidth \[Hz\] of the speed fluctuation to keep: the pass band is the carrier range
     /// widened by it on each side (plus a raised-cosine transition of half of it), and the speed
     /// is low-passed flat up to it (rolling off to zero at 1.5 x). `None`: 0.1 x the lowest
     /// carrier frequency, i.e. orders up to Z / 10 at the lowest speed.
@@ -153,7 +153,7 @@ pub(crate) fn uniform_step(time: &[f64]) -> Result<f64, SignalError> {
     Ok(step)
 }
 
-/// Carrier range [Hz] from a one-sided spectrum with bin spacing `df`.
+/// Carrier range \[Hz\] from a one-sided spectrum with bin spacing `df`.
 fn estimate_carrier(spectrum: &[Complex<f64>], df: f64) -> Result<(f64, f64), SignalError> {
     let width = (spectrum.len() / COARSE_BANDS).max(1);
     let power: Vec<f64> = spectrum
@@ -250,7 +250,7 @@ fn lowpass_central_difference(x: &[f64], h: f64, cutoff: f64) -> Vec<f64> {
     buffer
 }
 
-/// Demodulates a toothed-wheel probe signal `voltage` sampled at instants `time` [s] (uniform
+/// Demodulates a toothed-wheel probe signal `voltage` sampled at instants `time` \[s\] (uniform
 /// within 1 %) into shaft angle, speed and rpm; see the module documentation for the method and
 /// the edge handling.
 ///
