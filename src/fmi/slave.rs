@@ -161,9 +161,6 @@ pub struct SlaveState {
     params: Vec<f64>,
     input: f64,
     start_time: f64,
-    steps: u64,
-    /// The time of shortened internal steps (format version 2; 0 before).
-    partial_time: f64,
     /// The importer-facing mode the state was captured in, as the FMI layer numbers its
     /// phases (opaque here; format version 2; 0, unknown, before).
     mode: u32,
@@ -205,8 +202,6 @@ impl SlaveState {
         }
         b.extend_from_slice(&self.input.to_le_bytes());
         b.extend_from_slice(&self.start_time.to_le_bytes());
-        b.extend_from_slice(&self.steps.to_le_bytes());
-        b.extend_from_slice(&self.partial_time.to_le_bytes());
         b.extend_from_slice(&self.mode.to_le_bytes());
         b.push(u8::from(self.initialized));
         match &self.engine {
@@ -248,18 +243,18 @@ impl SlaveState {
         let params = (0..n).map(|_| r.f64()).collect::<Result<Vec<_>, _>>()?;
         let input = r.f64()?;
         let start_time = r.f64()?;
-        let steps = r.u64()?;
-        let (partial_time, mode, initialized) = if version >= 2 {
-            let partial_time = r.f64()?;
+        let (mode, initialized) = if version >= 2 {
             let mode = u32::from_le_bytes(r.take(4)?.try_into().expect("4 bytes"));
             let initialized = match r.take(1)?[0] {
                 0 => false,
                 1 => true,
                 _ => return Err(bad("bad initialization flag")),
             };
-            (partial_time, mode, Some(initialized))
+            (mode, Some(initialized))
         } else {
-            (0.0, 0, None)
+            // Version 1 kept a step count beside the engine's own; the engine state's counts.
+            r.u64()?;
+            (0, None)
         };
         let engine = match r.take(1)?[0] {
             0 => None,
@@ -277,8 +272,6 @@ impl SlaveState {
             params,
             input,
             start_time,
-            steps,
-            partial_time,
             mode,
             initialized: initialized.unwrap_or(engine.is_some()),
             engine,
@@ -321,10 +314,6 @@ pub struct Slave {
     /// Current value of every variable (parameters as set, input as set; outputs unused).
     values: Vec<f64>,
     start_time: f64,
-    /// Full internal steps since initialization.
-    steps: u64,
-    /// The time of shortened internal steps since initialization, s.
-    partial_time: f64,
     engine: Option<Simulator>,
     /// Parameters changed since the engine was built.
     dirty: bool,
@@ -365,8 +354,6 @@ impl Slave {
             table,
             values,
             start_time: 0.0,
-            steps: 0,
-            partial_time: 0.0,
             engine: None,
             dirty: true,
             initialized: false,
@@ -415,9 +402,13 @@ impl Slave {
         Ok(())
     }
 
-    /// The communication time.
+    /// The communication time: the start time plus the engine's (none before it is built
+    /// for the current parameters).
     pub fn time(&self) -> f64 {
-        self.start_time + self.steps as f64 * self.step() + self.partial_time
+        match &self.engine {
+            Some(engine) if !self.dirty => self.start_time + engine.time(),
+            _ => self.start_time,
+        }
     }
 
     fn param_value(&self, p: &Param) -> f64 {
@@ -469,8 +460,6 @@ impl Slave {
             sim.initialize(self.param_value(&Param::InitialRpm), self.values[1])?;
             self.engine = Some(sim);
             self.dirty = false;
-            self.steps = 0;
-            self.partial_time = 0.0;
         }
         Ok(self.engine.as_mut().expect("just built"))
     }
@@ -680,8 +669,6 @@ impl Slave {
             ));
         }
         let Some((offset, source)) = failure else {
-            self.steps += full;
-            self.partial_time += rest;
             return Ok(());
         };
         engine.restore(&self.rollback)?;
@@ -698,8 +685,6 @@ impl Slave {
             params: self.values.clone(),
             input: self.values[1],
             start_time: self.start_time,
-            steps: self.steps,
-            partial_time: self.partial_time,
             mode: 0,
             initialized: self.initialized,
             engine: if self.dirty {
@@ -731,15 +716,11 @@ impl Slave {
         match &s.engine {
             Some(e) => {
                 self.ensure_engine()?.restore(e)?;
-                self.steps = s.steps;
-                self.partial_time = s.partial_time;
                 self.initialized = s.initialized;
             }
             None => {
                 self.engine = None;
                 self.dirty = true;
-                self.steps = s.steps;
-                self.partial_time = s.partial_time;
                 self.initialized = false;
             }
         }
@@ -762,8 +743,6 @@ mod tests {
             params: vec![1.0, 2.5],
             input: 3.0,
             start_time: 0.0,
-            steps: 7,
-            partial_time: 5e-5,
             mode: 2,
             initialized: false,
             engine: None,
@@ -776,19 +755,16 @@ mod tests {
             assert!(SlaveState::from_bytes(&c).is_err(), "flip at {i} accepted");
         }
         assert!(SlaveState::from_bytes(&b[..b.len() - 3]).is_err());
-        // Version 1: no partial time, mode or initialization flag (read as 0, 0 and whether
-        // there is an engine state).
-        let fields = 8 + 4 + 8 + 2 * 8 + 8 + 8 + 8; // magic, version, count, params, input, start, steps
+        // Version 1: a step count where version 2 has the mode and the initialization flag
+        // (read as 0 and whether there is an engine state).
+        let fields = 8 + 4 + 8 + 2 * 8 + 8 + 8; // magic, version, count, params, input, start
         let mut v1 = b[..fields].to_vec();
         v1[8..12].copy_from_slice(&1u32.to_le_bytes());
-        v1.extend_from_slice(&b[fields + 8 + 4 + 1..b.len() - 8]);
+        v1.extend_from_slice(&7u64.to_le_bytes());
+        v1.extend_from_slice(&b[fields + 4 + 1..b.len() - 8]);
         let sum = fnv1a64(&v1, 0xcbf2_9ce4_8422_2325);
         v1.extend_from_slice(&sum.to_le_bytes());
-        let expected = SlaveState {
-            partial_time: 0.0,
-            mode: 0,
-            ..s
-        };
+        let expected = SlaveState { mode: 0, ..s };
         assert_eq!(SlaveState::from_bytes(&v1).unwrap(), expected);
     }
 }

@@ -529,10 +529,7 @@ impl Simulator {
     /// that is not a multiple of the internal step) factorizes its own Newmark operator, as the
     /// rest of a step after a switch does, and adds to [`Simulator::time`] what it took.
     pub fn step_by(&mut self, engine_torque: f64, length: f64) -> Result<(), TransientError> {
-        if length == self.options.step {
-            return self.step(engine_torque);
-        }
-        if !(length > 0.0 && length < self.options.step) {
+        if !(length > 0.0 && length <= self.options.step) {
             return Err(TransientError::BadStepLength {
                 length,
                 step: self.options.step,
