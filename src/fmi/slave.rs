@@ -766,5 +766,12 @@ mod tests {
         v1.extend_from_slice(&sum.to_le_bytes());
         let expected = SlaveState { mode: 0, ..s };
         assert_eq!(SlaveState::from_bytes(&v1).unwrap(), expected);
+        // An initialization flag other than 0 or 1 under a valid checksum.
+        let mut flag = b[..b.len() - 8].to_vec();
+        flag[fields + 4] = 2;
+        let sum = fnv1a64(&flag, 0xcbf2_9ce4_8422_2325);
+        flag.extend_from_slice(&sum.to_le_bytes());
+        let e = SlaveState::from_bytes(&flag).unwrap_err().to_string();
+        assert!(e.contains("bad initialization flag"), "{e}");
     }
 }

@@ -204,3 +204,15 @@ def test_an_unknown_log_category_is_refused_by_name(fmu):
     text = " ".join(m[2] for m in inst.errors())
     assert "unknown log category 'logEvents'" in text and "logStatusError" in text, text
     inst.close()
+
+
+def test_a_null_log_category_is_refused_by_index(fmu):
+    inst = instance(fmu)
+    names = (ctypes.c_char_p * 2)(b"logStatusError", None)
+    call = (inst.fmu.fmi3SetDebugLogging if inst.version == "fmi3"
+            else inst.fmu.fmi2SetDebugLogging)
+    with pytest.raises(FMICallException):
+        call(inst.fmu.component, True, 2, names)
+    text = " ".join(m[2] for m in inst.errors())
+    assert "categories[1] is null or not UTF-8" in text, text
+    inst.close()
