@@ -235,6 +235,7 @@ pub(crate) fn source_vector(asm: &Assembly, source: SmoothSource) -> Vec<f64> {
 /// columns beyond `p` zero; a crossing's partial step does this for its operator, so it is
 /// worth the fixed size, [`super::measures::fixed_size`]).
 #[allow(clippy::too_many_arguments)]
+#[inline(always)]
 fn forces_through_factor<const P: usize>(
     l: &[f64],
     d: usize,
@@ -307,6 +308,9 @@ pub(crate) struct Operator {
     /// The largest magnitude in each column of `E` (`p`): the weights of the smooth forces'
     /// remainder bound ([`super::measures::Equation::e_column_max`]).
     pub e_column_max: Vec<f64>,
+    /// The widest instruction set of this processor (detected once, in
+    /// [`Operator::with_capacity`]), for [`Operator::fill`].
+    arch: pulp::Arch,
 }
 
 impl Operator {
@@ -321,12 +325,34 @@ impl Operator {
             rows: vec![0.0; d * fixed_size(p)],
             e: vec![0.0; p * p],
             e_column_max: vec![0.0; p],
+            arch: pulp::Arch::new(),
         }
     }
 
     /// Fills the operator for step `h` of `basis` (the explicit form when `explicit`);
-    /// `scratch` holds at least `d*d` values.
+    /// `scratch` holds at least `d*d` values. Its factorization and substitutions are compiled
+    /// for each instruction set [`pulp::Arch`] dispatches to (the same numbers: no fused
+    /// multiply-adds, the same order of operations), as the step that calls it at every
+    /// crossing.
     pub(crate) fn fill(
+        &mut self,
+        basis: &Basis,
+        h: f64,
+        explicit: bool,
+        scratch: &mut [f64],
+    ) -> Result<(), TransientError> {
+        self.arch.dispatch(Fill {
+            op: self,
+            basis,
+            h,
+            explicit,
+            scratch,
+        })
+    }
+
+    /// [`Operator::fill`], inlined into [`Fill::with_simd`].
+    #[inline(always)]
+    fn fill_in_place(
         &mut self,
         basis: &Basis,
         h: f64,
@@ -444,6 +470,25 @@ impl Operator {
             matvec_sub(&self.columns, d, p, &scaled[..p], x);
             back_substitute(&self.factor, d, x);
         }
+    }
+}
+
+/// One [`Operator::fill`] for [`pulp::Arch::dispatch`].
+struct Fill<'a> {
+    op: &'a mut Operator,
+    basis: &'a Basis,
+    h: f64,
+    explicit: bool,
+    scratch: &'a mut [f64],
+}
+
+impl pulp::WithSimd for Fill<'_> {
+    type Output = Result<(), TransientError>;
+
+    #[inline(always)]
+    fn with_simd<S: pulp::Simd>(self, _: S) -> Self::Output {
+        self.op
+            .fill_in_place(self.basis, self.h, self.explicit, self.scratch)
     }
 }
 

@@ -170,6 +170,7 @@ pub(crate) fn scaled_max(a: &[f64], s: &[f64]) -> f64 {
 /// Left-looking, two earlier columns per pass over the column being formed: the matrices are
 /// small (the retained modes, at every crossing inside a step), so the cost is the loops'
 /// overhead and halving the number of passes matters more than blocking.
+#[inline(always)]
 pub(crate) fn cholesky_in_place(a: &mut [f64], d: usize) -> Result<(), usize> {
     let a = &mut a[..d * d];
     for j in 0..d {
@@ -211,6 +212,7 @@ pub(crate) fn forward_substitute(l: &[f64], d: usize, x: &mut [f64]) {
 /// Solves `L Y = B` in place for `P` right-hand sides stored as rows (`y[i]` holds row `i`
 /// of `B` on entry): column-oriented elimination, two columns of `L` per pass, the `P`
 /// right-hand sides updated together (each gets the numbers it would get alone).
+#[inline(always)]
 pub(crate) fn forward_substitute_rows<const P: usize>(l: &[f64], d: usize, y: &mut [[f64; P]]) {
     let y = &mut y[..d];
     let mut j = 0;
@@ -247,6 +249,7 @@ pub(crate) fn back_substitute(l: &[f64], d: usize, x: &mut [f64]) {
 }
 
 /// `a^-1` from the Cholesky factor `l` of `a`; `work` holds at least `d*d` values.
+#[inline(always)]
 pub(crate) fn inverse_from_factor(l: &[f64], d: usize, inv: &mut [f64], work: &mut [f64]) {
     let x = &mut work[..d * d];
     let inv = &mut inv[..d * d];
