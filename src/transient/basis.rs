@@ -308,9 +308,6 @@ pub(crate) struct Operator {
     /// The largest magnitude in each column of `E` (`p`): the weights of the smooth forces'
     /// remainder bound ([`super::measures::Equation::e_column_max`]).
     pub e_column_max: Vec<f64>,
-    /// The widest instruction set of this processor (detected once, in
-    /// [`Operator::with_capacity`]), for [`Operator::fill`].
-    arch: pulp::Arch,
 }
 
 impl Operator {
@@ -325,23 +322,23 @@ impl Operator {
             rows: vec![0.0; d * fixed_size(p)],
             e: vec![0.0; p * p],
             e_column_max: vec![0.0; p],
-            arch: pulp::Arch::new(),
         }
     }
 
     /// Fills the operator for step `h` of `basis` (the explicit form when `explicit`);
     /// `scratch` holds at least `d*d` values. Its factorization and substitutions are compiled
-    /// for each instruction set [`pulp::Arch`] dispatches to (the same numbers: no fused
-    /// multiply-adds, the same order of operations), as the step that calls it at every
-    /// crossing.
+    /// for the instruction set `arch` (the simulator's, as the step that calls it at every
+    /// crossing; the same numbers for each: no fused multiply-adds, the same order of
+    /// operations).
     pub(crate) fn fill(
         &mut self,
+        arch: pulp::Arch,
         basis: &Basis,
         h: f64,
         explicit: bool,
         scratch: &mut [f64],
     ) -> Result<(), TransientError> {
-        self.arch.dispatch(Fill {
+        arch.dispatch(Fill {
             op: self,
             basis,
             h,
@@ -612,6 +609,7 @@ pub(crate) fn build(
     sources: &[(SmoothSource, Vec<f64>)],
     step: f64,
     scratch: &mut [f64],
+    arch: pulp::Arch,
 ) -> Result<Basis, TransientError> {
     let n = asm.reduced_dim;
     let system = LinearSystem::new(asm, cfg);
@@ -776,7 +774,7 @@ pub(crate) fn build(
                 switch_rows_abs: Vec::new(),
             };
             let mut op = Operator::with_capacity(d, p);
-            op.fill(&basis, step, true, scratch)?;
+            op.fill(arch, &basis, step, true, scratch)?;
             basis.op = op;
             Ok(basis)
         }
@@ -861,7 +859,7 @@ pub(crate) fn build(
                 switch_rows_abs: Vec::new(),
             };
             let mut op = Operator::with_capacity(d, p);
-            op.fill(&basis, step, true, scratch)?;
+            op.fill(arch, &basis, step, true, scratch)?;
             basis.op = op;
             Ok(basis)
         }

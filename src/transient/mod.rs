@@ -928,6 +928,7 @@ impl Simulator {
             &self.sources,
             self.options.step,
             &mut self.ws.scratch,
+            self.arch,
         )?;
         let dt = self.options.step;
         if b.highest_hz > 0.0 && dt > 0.1 / b.highest_hz {
@@ -1085,7 +1086,8 @@ impl Simulator {
     fn advance(&mut self, h: f64, nominal: bool) -> Result<(), TransientError> {
         if !nominal {
             let b = &self.bases[self.current];
-            self.scratch_op.fill(b, h, false, &mut self.ws.scratch)?;
+            self.scratch_op
+                .fill(self.arch, b, h, false, &mut self.ws.scratch)?;
         }
         let b = &self.bases[self.current];
         let op = if nominal { &b.op } else { &self.scratch_op };
@@ -1627,8 +1629,9 @@ mod tests {
     }
 
     /// The step dispatched to the processor's widest instruction set gives the numbers of the
-    /// baseline (SSE2) build, bit for bit: rattling gear meshes (crossings, new bases) and the
-    /// smooth forces of the default model, 0.3 s.
+    /// baseline (SSE2) build, bit for bit: rattling gear meshes (crossings, new bases, each
+    /// factorization of an operator dispatched with the step) and the smooth forces of the
+    /// default model, 0.3 s.
     #[test]
     fn dispatched_step_equals_the_baseline_bit_for_bit() {
         let model = Model::default_model();
@@ -1734,7 +1737,8 @@ mod tests {
     /// The operators of a step, factored (a partial step's: `L` and `L^-1 B`) and explicit (the
     /// nominal step's: `[S^-1; B^T S^-1]`), against the dense inverse of `S = I + h/2 C + h^2/4
     /// K`: `E = h/2 B^T S^-1 B` and its column maxima, and the linear part and end velocity of a
-    /// step from a given right-hand side.
+    /// step from a given right-hand side; each filled by the baseline code and by the code of
+    /// this processor's widest instruction set.
     #[test]
     fn the_partial_step_operator_matches_the_dense_inverse() {
         let model = Model::default_model();
@@ -1742,10 +1746,15 @@ mod tests {
         s.initialize(2000.0, 60.0).unwrap();
         let b = &s.bases[s.current];
         let (d, p) = (b.dim, b.smooth.len());
-        for explicit in [false, true] {
+        let archs = [pulp::Arch::Scalar, pulp::Arch::new()];
+        for (explicit, arch) in [false, true]
+            .into_iter()
+            .flat_map(|e| archs.map(|a| (e, a)))
+        {
             let h = 0.37e-4;
             let mut op = super::Operator::with_capacity(d, p);
-            op.fill(b, h, explicit, &mut vec![0.0; d * d]).unwrap();
+            op.fill(arch, b, h, explicit, &mut vec![0.0; d * d])
+                .unwrap();
             let mut sm = vec![0.0; d * d];
             for j in 0..d {
                 for i in 0..d {
