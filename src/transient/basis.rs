@@ -326,10 +326,11 @@ impl Operator {
     }
 
     /// Fills the operator for step `h` of `basis` (the explicit form when `explicit`);
-    /// `scratch` holds at least `d*d` values. Its factorization and substitutions are compiled
-    /// for the instruction set `arch` (the simulator's, as the step that calls it at every
-    /// crossing; the same numbers for each: no fused multiply-adds, the same order of
-    /// operations).
+    /// `scratch` holds at least `d*d` values. The Cholesky factorization, `L^-1 B` and the
+    /// inverse's `X^T X` are compiled for the instruction set `arch` (the simulator's, as the
+    /// step that calls it at every crossing; the same numbers for each: no fused multiply-adds,
+    /// the same order of operations); the single substitutions stay out of line, shared with
+    /// the step's partial path.
     pub(crate) fn fill(
         &mut self,
         arch: pulp::Arch,
