@@ -223,3 +223,162 @@ fn configuration_errors_name_the_element() {
         .to_string();
     assert!(e.contains("ELEMENT=STATE"), "{e}");
 }
+
+#[test]
+fn values_beyond_the_overflow_bound_are_refused_by_field() {
+    let mesh = "[[element]]\ntype = \"gear_mesh\"\nname = \"gear3\"\nnodes = [\"a\", \"b\"]\nradii = [0.03, 0.04]\nstiffness = 3e8\nbacklash = 1e308\n";
+    expect(
+        &two_nodes(mesh),
+        &[
+            "bad.toml",
+            "element 'gear3'",
+            "'backlash'",
+            "1e308",
+            "at most 1e150",
+        ],
+    );
+    expect(
+        &two_nodes(SPRING).replace("inertia = 0.2", "inertia = 1e300"),
+        &["node 'b'", "'inertia'", "at most 1e150"],
+    );
+    let clutch = "[[element]]\ntype = \"clutch_damper\"\nname = \"clutch\"\nnodes = [\"a\", \"b\"]\ndrive = [{ until = 0.05, stiffness = 30.0, hysteresis = 1e308 }]\ncoast = [{ until = 0.04, stiffness = 30.0 }]\npreload_drive = 1e308\n";
+    expect(
+        &two_nodes(clutch),
+        &["element 'clutch'", "'drive[1].hysteresis'", "at most 1e150"],
+    );
+    expect(
+        &two_nodes(&clutch.replace("hysteresis = 1e308", "hysteresis = 1.0")),
+        &["element 'clutch'", "'preload_drive'", "at most 1e150"],
+    );
+    let drag = format!(
+        "{SPRING}[[element]]\ntype = \"drag\"\nname = \"d\"\nnodes = [\"b\"]\nconstant = 1e308\n"
+    );
+    expect(
+        &two_nodes(&drag),
+        &["element 'd'", "'constant'", "at most 1e150"],
+    );
+    // The bound holds for values a shaft derives from its geometry too.
+    let shaft = "[[element]]\ntype = \"shaft\"\nname = \"s\"\nnodes = [\"a\", \"b\"]\nlength = 1e-100\ndiameter = 1e100\nshear_modulus = 8.0e10\ndensity = 7850.0\n";
+    expect(
+        &two_nodes(shaft),
+        &["element 's'", "'diameter'", "stiffness G·Ip/L"],
+    );
+}
+
+#[test]
+fn a_road_load_beyond_the_bound_is_refused() {
+    let body = "[[node]]\nname = \"car\"\nkind = \"translation\"\nmass = 1200.0\n[[element]]\ntype = \"translational_spring\"\nname = \"mount\"\nnodes = [\"car\"]\nstiffness = 1e5\n[[load]]\ntype = \"road_load\"\nnode = \"car\"\naero = 1e308\n";
+    expect(
+        &format!("{HEAD}{body}"),
+        &["load 'car'", "'aero'", "at most 1e150"],
+    );
+}
+
+#[test]
+fn a_zero_stiffness_without_damping_couples_nothing() {
+    expect(
+        &two_nodes(&SPRING.replace("100.0", "0.0")),
+        &["element 'k'", "'stiffness'", "couples nothing"],
+    );
+    // With damping it is a pure damper.
+    model(&two_nodes(&SPRING.replace("100.0", "0.0\ndamping = 1.0")));
+    let mesh = "[[element]]\ntype = \"gear_mesh\"\nname = \"gear3\"\nnodes = [\"a\", \"b\"]\nradii = [0.03, 0.04]\nstiffness = 0.0\n";
+    expect(
+        &two_nodes(mesh),
+        &["element 'gear3'", "'stiffness'", "positive"],
+    );
+}
+
+#[test]
+fn the_size_of_a_model_is_bounded_before_anything_is_built() {
+    let shaft = |segments: &str| {
+        two_nodes(&format!(
+            "[[element]]\ntype = \"shaft\"\nname = \"s\"\nnodes = [\"a\", \"b\"]\nstiffness = 1e4\ninertia = 0.01\nsegments = {segments}\n"
+        ))
+    };
+    let start = std::time::Instant::now();
+    for segments in ["1000000", "9223372036854775807"] {
+        expect(
+            &shaft(segments),
+            &[
+                "bad.toml",
+                "element 's'",
+                "'segments'",
+                segments,
+                "at most 1000000",
+            ],
+        );
+    }
+    assert!(start.elapsed().as_secs_f64() < 1.0, "{:?}", start.elapsed());
+    // The transient refuses a model too large for its dense work space, naming the shaft.
+    let m = model(&shaft("9000"));
+    let e = driveline::assembly::Assembly::new(&m)
+        .unwrap()
+        .check_size(
+            &m,
+            "a transient simulation",
+            driveline::transient::run::MAX_TRANSIENT_COORDINATES,
+        )
+        .unwrap_err()
+        .to_string();
+    for part in [
+        "element 's'",
+        "'segments'",
+        "9001 coordinates",
+        "at most 8000",
+    ] {
+        assert!(e.contains(part), "{e:?} lacks {part:?}");
+    }
+}
+
+#[test]
+fn a_translation_node_without_mass_is_blamed_on_its_mass() {
+    let body = "[[node]]\nname = \"car\"\nkind = \"translation\"\nmass = 0.0\n[[element]]\ntype = \"translational_spring\"\nname = \"mount\"\nnodes = [\"car\"]\nstiffness = 1e5\n";
+    let text = two_nodes(&format!("{SPRING}{body}"));
+    expect(&text, &["node 'car'", "field 'mass'", "no mass"]);
+}
+
+#[test]
+fn type_errors_name_the_key() {
+    expect(
+        &two_nodes(SPRING).replace("name = \"bad\"", "name = [\"bad\"]"),
+        &["bad.toml", "field 'name'", "invalid type: sequence"],
+    );
+    // An item without a name is named by its position, and the field at fault is named.
+    expect(
+        &two_nodes(SPRING).replace("name = \"a\"\ninertia = 0.1", "inertia = \"heavy\""),
+        &["node '#1'", "field 'inertia'", "invalid type: string"],
+    );
+    expect(
+        &two_nodes(&SPRING.replace("stiffness = 100.0", "stiffness = [100.0]")),
+        &["element 'k'", "field 'stiffness'", "invalid type: sequence"],
+    );
+    expect(
+        &two_nodes(&SPRING.replace("\"spring\"", "3")),
+        &["element 'k'", "field 'type'"],
+    );
+}
+
+#[test]
+fn file_errors_are_one_line_and_say_each_thing_once() {
+    let msg = model_error(&format!("{HEAD}[[node]\nname = \"a\"\n"));
+    assert_eq!(
+        msg, "bad.toml: line 3, column 8: unclosed array table, expected `]`",
+        "{msg}"
+    );
+    let dir = std::env::temp_dir().join(format!("driveline-validation-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join("latin1.toml");
+    std::fs::write(&path, b"name = \"\xe9\"\n").unwrap();
+    let e = Model::from_path(&path).unwrap_err();
+    let text = e.to_string();
+    assert!(
+        text.contains(
+            "latin1.toml: cannot read the model file: stream did not contain valid UTF-8"
+        ),
+        "{text}"
+    );
+    // No chain of causes to repeat it.
+    assert!(std::error::Error::source(&e).is_none());
+    std::fs::remove_dir_all(&dir).unwrap();
+}

@@ -103,13 +103,36 @@ pub struct RoadLoadSpec {
 pub enum AssemblyError {
     /// A reduced degree of freedom carries no inertia or mass at all.
     #[error(
-        "{file}: node '{node}': field 'inertia': the degree of freedom has no mass at all (give the node an inertia/mass, or attach a shaft or a rigid coupling to a node that has one)"
+        "{file}: node '{node}': field '{field}': the degree of freedom has no mass at all (give the node an inertia/mass, or attach a shaft or a rigid coupling to a node that has one)"
     )]
     NoMass {
         /// Model file.
         file: String,
         /// The node whose coordinate has no mass.
         node: String,
+        /// `inertia` for a rotation node, `mass` for a translation node.
+        field: &'static str,
+    },
+    /// The model is too large for an analysis whose work space grows with the square of its
+    /// reduced coordinates.
+    #[error(
+        "{file}: {item} '{name}': field '{field}': {dim} coordinates (after the rigid couplings) are too many for {analysis}: at most {limit} (its dense work space grows with their square)"
+    )]
+    TooLarge {
+        /// Model file.
+        file: String,
+        /// "element" (the shaft with the most segments) or "model".
+        item: &'static str,
+        /// Name of the shaft or the model.
+        name: String,
+        /// `segments`, or `node` when no shaft is split.
+        field: &'static str,
+        /// Reduced coordinates of the model.
+        dim: usize,
+        /// The analysis refused.
+        analysis: &'static str,
+        /// Its largest number of reduced coordinates.
+        limit: usize,
     },
     /// Rigid couplings fix a node absolutely (e.g. a loop of rigid gears with clashing ratios).
     #[error(
@@ -327,9 +350,14 @@ impl Assembly {
             }
         }
         if let Some(r) = has_mass.iter().position(|&h| !h) {
+            let dof = &dofs[elim.owners[r]];
             return Err(AssemblyError::NoMass {
                 file: model.file.clone(),
-                node: dofs[elim.owners[r]].name.clone(),
+                node: dof.name.clone(),
+                field: match dof.kind {
+                    NodeKind::Rotation => "inertia",
+                    NodeKind::Translation => "mass",
+                },
             });
         }
 
@@ -379,6 +407,40 @@ impl Assembly {
                 .map(|e| e.name().to_string())
                 .collect(),
             reduced_owner: elim.owners,
+        })
+    }
+
+    /// Refuses `analysis` when the reduced coordinates exceed `limit`, before it allocates its
+    /// dense work space; the error names the shaft of `model` with the most segments.
+    pub fn check_size(
+        &self,
+        model: &Model,
+        analysis: &'static str,
+        limit: usize,
+    ) -> Result<(), AssemblyError> {
+        if self.reduced_dim <= limit {
+            return Ok(());
+        }
+        let shaft = model
+            .elements
+            .iter()
+            .filter_map(|e| match e {
+                Element::Shaft(s) if s.segment_count() > 1 => Some(s),
+                _ => None,
+            })
+            .max_by_key(|s| s.segment_count());
+        let (item, name, field) = match shaft {
+            Some(s) => ("element", s.name.clone(), "segments"),
+            None => ("model", model.name.clone(), "node"),
+        };
+        Err(AssemblyError::TooLarge {
+            file: model.file.clone(),
+            item,
+            name,
+            field,
+            dim: self.reduced_dim,
+            analysis,
+            limit,
         })
     }
 

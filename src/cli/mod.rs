@@ -11,7 +11,6 @@ mod runup;
 mod table;
 mod transient;
 
-use anyhow::Context;
 use driveline::model::Model;
 use std::path::PathBuf;
 
@@ -60,7 +59,8 @@ pub fn run(cli: Cli) -> anyhow::Result<()> {
 /// Loads the model file, or the embedded default model when no path is given.
 fn load_model(path: Option<&PathBuf>) -> anyhow::Result<Model> {
     match path {
-        Some(p) => Model::from_path(p).with_context(|| format!("loading model {}", p.display())),
+        // The error names the file.
+        Some(p) => Ok(Model::from_path(p)?),
         None => Ok(Model::default_model()),
     }
 }

@@ -2,7 +2,8 @@
 
 use anyhow::{Context, bail};
 use driveline::model::Model;
-use driveline::transient::{self, Recording, Scenario, SolverKind};
+use driveline::transient::run::RunError;
+use driveline::transient::{self, Recording, Scenario, SolverKind, TransientError};
 use std::path::PathBuf;
 
 #[derive(clap::Args)]
@@ -40,9 +41,7 @@ pub struct Args {
 pub fn run(args: Args) -> anyhow::Result<()> {
     let scenario = Scenario::from_path(&args.scenario)?;
     let model = match (&args.model, &scenario.model) {
-        (Some(p), _) | (None, Some(p)) => {
-            Model::from_path(p).with_context(|| format!("loading model {}", p.display()))?
-        }
+        (Some(p), _) | (None, Some(p)) => Model::from_path(p)?,
         (None, None) => Model::default_model(),
     };
     let model = scenario.apply_to(&model)?;
@@ -75,7 +74,11 @@ pub fn run(args: Args) -> anyhow::Result<()> {
             eprintln!("transient: {:.0} % done", 100.0 * f);
         }
     };
-    let out = transient::run(&model, &scenario, options, &mut progress)?;
+    // Errors of the assembly name the model file; the others get the files of the run.
+    let out = transient::run(&model, &scenario, options, &mut progress).map_err(|e| match e {
+        RunError::Engine(TransientError::Assembly(_)) => anyhow::Error::new(e),
+        _ => anyhow::Error::new(e).context(format!("{}: scenario {}", model.file, scenario.file)),
+    })?;
     columns_check(&out.recording)?;
     match &args.output {
         Some(path) => {

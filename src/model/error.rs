@@ -4,12 +4,12 @@
 #[derive(Debug, thiserror::Error)]
 pub enum ModelError {
     /// The file could not be read.
-    #[error("{file}: cannot read the model file: {source}")]
+    #[error("{file}: cannot read the model file: {cause}")]
     Io {
         /// Model file.
         file: String,
-        /// The I/O error.
-        source: std::io::Error,
+        /// The I/O error (in the message, not a source: a chain of causes would repeat it).
+        cause: std::io::Error,
     },
     /// The text is not valid TOML/JSON, or a top-level key is wrong.
     #[error("{file}: {message}")]
@@ -54,4 +54,19 @@ pub enum ModelError {
         /// What is wrong.
         reason: String,
     },
+}
+
+/// A TOML parse error on one line: `line L, column C: message` (the parser's own text is a
+/// multi-line snippet of the file).
+pub fn toml_syntax_message(text: &str, error: &toml::de::Error) -> String {
+    let message = error.message().trim();
+    match error.span() {
+        Some(span) => {
+            let before = &text[..span.start.min(text.len())];
+            let line = before.matches('\n').count() + 1;
+            let column = before.rsplit('\n').next().map_or(0, |l| l.chars().count()) + 1;
+            format!("line {line}, column {column}: {message}")
+        }
+        None => message.to_string(),
+    }
 }

@@ -9,8 +9,9 @@ mod error;
 mod types;
 mod validate;
 
-pub use error::ModelError;
+pub use error::{ModelError, toml_syntax_message};
 pub use types::*;
+pub use validate::{MAX_DEGREES_OF_FREEDOM, MAX_MAGNITUDE};
 
 use std::path::Path;
 
@@ -26,9 +27,9 @@ impl Model {
     /// Reads and validates a model file; `.json` files are read as JSON, anything else as TOML.
     pub fn from_path(path: &Path) -> Result<Model, ModelError> {
         let file = path.display().to_string();
-        let text = std::fs::read_to_string(path).map_err(|source| ModelError::Io {
+        let text = std::fs::read_to_string(path).map_err(|cause| ModelError::Io {
             file: file.clone(),
-            source,
+            cause,
         })?;
         let is_json = path
             .extension()
@@ -44,7 +45,7 @@ impl Model {
     pub fn from_toml_str(text: &str, file: &str) -> Result<Model, ModelError> {
         let value: toml::Table = toml::from_str(text).map_err(|e| ModelError::Syntax {
             file: file.to_string(),
-            message: e.to_string(),
+            message: toml_syntax_message(text, &e),
         })?;
         Model::from_table(value, file)
     }

@@ -480,14 +480,53 @@ fn item<T: serde::de::DeserializeOwned>(
         .and_then(|v| v.as_str())
         .map(|s| s.to_string())
         .unwrap_or_else(|| format!("#{}", index + 1));
-    toml::Value::Table(table)
-        .try_into()
-        .map_err(|e: toml::de::Error| ModelError::Item {
-            file: file.to_string(),
-            item,
-            name,
-            message: e.message().trim().to_string(),
-        })
+    deserialize(table, &["type"]).map_err(|message| ModelError::Item {
+        file: file.to_string(),
+        item,
+        name,
+        message,
+    })
+}
+
+/// Deserialises a table; the error message names the key at fault. Serde names unknown and
+/// missing fields itself but not the field of a wrong type or value: that key is found by
+/// deserialising each key on its own with the `tags` (keys that select the type, such as an
+/// element's `type`).
+fn deserialize<T: serde::de::DeserializeOwned>(
+    table: toml::Table,
+    tags: &[&str],
+) -> Result<T, String> {
+    let probe = table.clone();
+    let error = match toml::Value::Table(table).try_into() {
+        Ok(value) => return Ok(value),
+        Err(e) => e.message().trim().to_string(),
+    };
+    let named = ["missing field", "unknown field", "unknown variant"];
+    if named.iter().any(|n| error.starts_with(n)) {
+        return Err(error);
+    }
+    let with_tags = |key: Option<&String>| {
+        let mut one: toml::Table = probe
+            .iter()
+            .filter(|(k, _)| tags.contains(&k.as_str()))
+            .map(|(k, v)| (k.clone(), v.clone()))
+            .collect();
+        if let Some(k) = key {
+            one.insert(k.clone(), probe[k].clone());
+        }
+        match toml::Value::Table(one).try_into::<T>() {
+            Err(e) if !e.message().trim().starts_with("missing field") => Some(()),
+            _ => None,
+        }
+    };
+    let keys = std::iter::once(None).chain(probe.keys().map(Some));
+    for key in keys {
+        if with_tags(key).is_some() {
+            let field = key.map_or_else(|| tags.join(", "), |k| k.clone());
+            return Err(format!("field '{field}': {error}"));
+        }
+    }
+    Err(error)
 }
 
 impl RawModel {
@@ -499,12 +538,10 @@ impl RawModel {
                 found: format.to_string(),
             });
         }
-        let top: Top = toml::Value::Table(table)
-            .try_into()
-            .map_err(|e: toml::de::Error| ModelError::Syntax {
-                file: file.to_string(),
-                message: e.message().trim().to_string(),
-            })?;
+        let top: Top = deserialize(table, &[]).map_err(|message| ModelError::Syntax {
+            file: file.to_string(),
+            message,
+        })?;
         let nodes = top
             .node
             .into_iter()

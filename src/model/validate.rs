@@ -7,6 +7,15 @@ use super::ModelError;
 use super::types::*;
 use std::collections::{HashMap, HashSet};
 
+/// Largest magnitude of a physical value of the model: beyond it, the products the solution
+/// forms (stiffness times deflection, energies) overflow a 64-bit float.
+pub const MAX_MAGNITUDE: f64 = 1e150;
+
+/// Largest number of degrees of freedom of a model (nodes plus inner shaft nodes). A chain of
+/// 1 000 000 needs 2.2 GB and 29 s for its three lowest modes; beyond it the cost exceeds what
+/// a computer has to give.
+pub const MAX_DEGREES_OF_FREEDOM: usize = 1_000_000;
+
 struct Checker<'a> {
     file: &'a str,
 }
@@ -22,7 +31,7 @@ impl Checker<'_> {
         }
     }
 
-    /// A finite value >= 0 (or > 0 when `strict`).
+    /// A finite value in [0, MAX_MAGNITUDE] (or (0, MAX_MAGNITUDE] when `strict`).
     fn non_negative(
         &self,
         item: &'static str,
@@ -45,6 +54,17 @@ impl Checker<'_> {
         }
         if v < 0.0 {
             return Err(self.err(item, name, field, format!("must not be negative, got {v}")));
+        }
+        if v > MAX_MAGNITUDE {
+            return Err(self.err(
+                item,
+                name,
+                field,
+                format!(
+                    "{v:e} is out of range: at most {MAX_MAGNITUDE:e} (the solution's products \
+                     would overflow)"
+                ),
+            ));
         }
         Ok(())
     }
@@ -143,6 +163,7 @@ pub(super) fn validate(raw: RawModel, file: &str) -> Result<Model, ModelError> {
         }
         check_element(&c, e)?;
     }
+    degrees_of_freedom(&c, &raw)?;
     // Inner shaft nodes must not collide with declared nodes.
     for e in &raw.elements {
         if let Element::Shaft(s) = e {
@@ -261,6 +282,44 @@ pub(super) fn validate(raw: RawModel, file: &str) -> Result<Model, ModelError> {
     })
 }
 
+/// The model's degrees of freedom (nodes and inner shaft nodes) must not exceed
+/// [`MAX_DEGREES_OF_FREEDOM`]; the error names the shaft with the most segments.
+fn degrees_of_freedom(c: &Checker, raw: &RawModel) -> Result<(), ModelError> {
+    let shafts = raw.elements.iter().filter_map(|e| match e {
+        Element::Shaft(s) => Some(s),
+        _ => None,
+    });
+    let total = shafts.clone().fold(raw.nodes.len() as u128, |n, s| {
+        n + s.segment_count().saturating_sub(1) as u128
+    });
+    if total <= MAX_DEGREES_OF_FREEDOM as u128 {
+        return Ok(());
+    }
+    let (item, name, field, what) = match shafts.max_by_key(|s| s.segment_count()) {
+        Some(s) if s.segment_count() > 1 => (
+            "element",
+            s.name.as_str(),
+            "segments",
+            format!("{} segments make", s.segment_count()),
+        ),
+        _ => (
+            "model",
+            raw.name.as_str(),
+            "node",
+            "the nodes make".to_string(),
+        ),
+    };
+    Err(c.err(
+        item,
+        name,
+        field,
+        format!(
+            "{what} {total} degrees of freedom; a model has at most {MAX_DEGREES_OF_FREEDOM} \
+             (its modes and time steps would need more memory and time than a computer has)"
+        ),
+    ))
+}
+
 fn kind_word(k: NodeKind) -> &'static str {
     match k {
         NodeKind::Rotation => "rotation",
@@ -308,6 +367,26 @@ fn distinct(c: &Checker, name: &str, field: &str, nodes: &[&str]) -> Result<(), 
     Ok(())
 }
 
+/// A stiffness of 0 without damping couples nothing: the parts it should hold drift apart.
+fn couples_something(
+    c: &Checker,
+    name: &str,
+    stiffness: Option<f64>,
+    damping: Option<f64>,
+) -> Result<(), ModelError> {
+    if stiffness == Some(0.0) && damping.unwrap_or(0.0) == 0.0 {
+        return Err(c.err(
+            "element",
+            name,
+            "stiffness",
+            "0 without damping couples nothing (give a positive stiffness, or omit it for a \
+             rigid coupling)"
+                .into(),
+        ));
+    }
+    Ok(())
+}
+
 fn check_element(c: &Checker, e: &Element) -> Result<(), ModelError> {
     let name = e.name();
     let nn = |v: Option<f64>, field: &str| c.non_negative("element", name, field, v, false);
@@ -323,6 +402,7 @@ fn check_element(c: &Checker, e: &Element) -> Result<(), ModelError> {
             )?;
             nn(s.stiffness, "stiffness")?;
             nn(s.damping, "damping")?;
+            couples_something(c, name, s.stiffness, s.damping)?;
             if s.stiffness.is_none() && s.damping.is_some() {
                 return Err(c.err(
                     "element",
@@ -390,6 +470,20 @@ fn check_element(c: &Checker, e: &Element) -> Result<(), ModelError> {
                         "must be smaller than diameter".into(),
                     ));
                 }
+                let (k, i) = s.stiffness_and_inertia();
+                for (v, what) in [(k, "stiffness G·Ip/L"), (i, "inertia rho·Ip·L")] {
+                    if !(v > 0.0 && v <= MAX_MAGNITUDE) {
+                        return Err(c.err(
+                            "element",
+                            name,
+                            "diameter",
+                            format!(
+                                "the geometry gives a {what} of {v:e}, outside (0, \
+                                 {MAX_MAGNITUDE:e}]"
+                            ),
+                        ));
+                    }
+                }
             }
             nn(s.damping, "damping")?;
         }
@@ -405,7 +499,7 @@ fn check_element(c: &Checker, e: &Element) -> Result<(), ModelError> {
             for &r in &g.radii {
                 pos(Some(r), "radii")?;
             }
-            nn(g.stiffness, "stiffness")?;
+            pos(g.stiffness, "stiffness")?;
             nn(g.damping, "damping")?;
             nn(g.backlash, "backlash")?;
             if g.stiffness.is_none() {
@@ -434,6 +528,7 @@ fn check_element(c: &Checker, e: &Element) -> Result<(), ModelError> {
             distinct(c, name, "sides", &all)?;
             nn(d.stiffness, "stiffness")?;
             nn(d.damping, "damping")?;
+            couples_something(c, name, d.stiffness, d.damping)?;
             if d.stiffness.is_none() && d.damping.is_some() {
                 return Err(c.err(
                     "element",
@@ -481,6 +576,7 @@ fn check_element(c: &Checker, e: &Element) -> Result<(), ModelError> {
             pos(Some(t.radius), "radius")?;
             nn(t.stiffness, "stiffness")?;
             nn(t.damping, "damping")?;
+            couples_something(c, name, t.stiffness, t.damping)?;
             if t.stiffness.is_none() && t.damping.is_some() {
                 return Err(c.err(
                     "element",
@@ -500,6 +596,7 @@ fn check_element(c: &Checker, e: &Element) -> Result<(), ModelError> {
             )?;
             nn(s.stiffness, "stiffness")?;
             nn(s.damping, "damping")?;
+            couples_something(c, name, s.stiffness, s.damping)?;
             if s.stiffness.is_none() && s.damping.is_some() {
                 return Err(c.err(
                     "element",

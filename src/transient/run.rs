@@ -4,11 +4,47 @@
 
 use super::scenario::{ModalDamping, Scenario, SummaryKind};
 use super::{Simulator, SolverOptions, TransientError};
-use crate::assembly::LawSpec;
+use crate::assembly::{Assembly, LawSpec};
 use crate::laws::{self, ClutchSide, MeshState, State};
 use crate::modal::{self, RIGID_BODY_HZ};
 use crate::model::{Model, NodeKind};
 use serde_json::{Map, Value, json};
+
+/// Largest number of reduced coordinates of a transient simulation: its work space holds dense
+/// n × n matrices (measured on a shaft chain of 2 001 coordinates: 103 MB pseudo-modal, 447 MB
+/// with the full solver, so about 1.6 GB and 7.2 GB at the bound).
+pub const MAX_TRANSIENT_COORDINATES: usize = 8_000;
+
+/// Why a scenario run stopped.
+#[derive(Debug, thiserror::Error)]
+pub enum RunError {
+    /// The engine refused the model or the options, or a step failed.
+    #[error(transparent)]
+    Engine(#[from] TransientError),
+    /// A step left the state no longer finite: a value far out of range overflowed.
+    #[error(
+        "the state is no longer finite at t = {time} s ({value}) after {source_name} reached {load:e} and with the engine torque at {torque:e} N·m: a model or scenario value far out of range"
+    )]
+    NotFinite {
+        /// Time at the end of the failed step, s.
+        time: f64,
+        /// The first value of the state that is not finite.
+        value: f64,
+        /// The element (`element 'clutch'`) or road load with the largest torque or force at
+        /// the step before.
+        source_name: String,
+        /// Its torque (N·m) or force (N).
+        load: f64,
+        /// The engine torque of the failed step, N·m.
+        torque: f64,
+    },
+}
+
+impl From<crate::assembly::AssemblyError> for RunError {
+    fn from(e: crate::assembly::AssemblyError) -> RunError {
+        RunError::Engine(e.into())
+    }
+}
 
 /// Recorded channels, one row per output interval (t = 0 included).
 #[derive(Debug, Clone, PartialEq)]
@@ -55,13 +91,16 @@ pub struct RunOutput {
 }
 
 /// Runs `scenario` on `model` (with the scenario's excitation node already applied, see
-/// [`Scenario::apply_to`]); `progress` receives the fraction done every 5 %.
+/// [`Scenario::apply_to`]); `progress` receives the fraction done every 5 %. A model of more
+/// than [`MAX_TRANSIENT_COORDINATES`] is refused before anything is allocated, and the run
+/// stops at the first step whose state is not finite.
 pub fn run(
     model: &Model,
     scenario: &Scenario,
     options: SolverOptions,
     progress: &mut dyn FnMut(f64),
-) -> Result<RunOutput, TransientError> {
+) -> Result<RunOutput, RunError> {
+    Assembly::new(model)?.check_size(model, "a transient simulation", MAX_TRANSIENT_COORDINATES)?;
     let mut sim = Simulator::new(model, options.clone())?;
     if let ModalDamping::PerMode(list) = &scenario.modal_damping {
         sim.set_mode_damping(list)?;
@@ -162,15 +201,55 @@ pub fn run(
         .collect();
     let track_rattle = scenario.summary.kind == SummaryKind::Rattle;
     let mut last_report = 0u64;
+    // The largest load of the last step (an element, else a road load, by index), named
+    // should the next step overflow.
+    let largest_road = |sim: &Simulator, load: (usize, f64)| {
+        asm.road_loads
+            .iter()
+            .map(|r| laws::road_load::force(r.rolling, r.aero, r.smoothing, sim.speed(r.dof)).abs())
+            .enumerate()
+            .fold(
+                load,
+                |m, (i, f)| if f > m.1 { (with_law.len() + i, f) } else { m },
+            )
+    };
+    let initial_loads = with_law
+        .iter()
+        .map(|&e| sim.element_output(e).abs())
+        .enumerate()
+        .fold((0, 0.0f64), |m, (i, f)| if f > m.1 { (i, f) } else { m });
+    let mut largest_load = largest_road(&sim, initial_loads);
     for k in 1..=total {
         let torque = ex.torque(sim.time(), sim.angle(input));
         sim.step(torque)?;
-        for (p, &e) in peaks.iter_mut().zip(&with_law) {
+        if let Some(value) = sim.non_finite_state() {
+            let (i, load) = largest_load;
+            let source_name = match with_law.get(i) {
+                Some(&e) => format!("element '{}'", asm.element_names[e]),
+                None => match asm.road_loads.get(i - with_law.len()) {
+                    Some(r) => format!("the road load on node '{}'", asm.dofs[r.dof].name),
+                    None => "no element".to_string(),
+                },
+            };
+            return Err(RunError::NotFinite {
+                time: sim.time(),
+                value,
+                source_name,
+                load,
+                torque,
+            });
+        }
+        largest_load = (0, 0.0);
+        for (i, (p, &e)) in peaks.iter_mut().zip(&with_law).enumerate() {
             let v = sim.element_output(e).abs();
             if v > *p {
                 *p = v;
             }
+            if v > largest_load.1 {
+                largest_load = (i, v);
+            }
         }
+        largest_load = largest_road(&sim, largest_load);
         if track_rattle {
             let counting = sim.time() >= from;
             for (m, &c) in meshes.iter().enumerate() {
@@ -248,7 +327,8 @@ pub fn run(
             let speed = speed_of(name);
             let start = times.partition_point(|&t| t < from);
             let measured = oscillation(&times[start..], &speed[start..]);
-            let modes = modal::solve(&asm, sim.configuration(), None)?;
+            let modes =
+                modal::solve(&asm, sim.configuration(), None).map_err(TransientError::from)?;
             let first = modes
                 .frequencies_hz()
                 .into_iter()

@@ -7,23 +7,28 @@
 //! elastic mode), `[excitation] mean_torque_file` (CSV of time, torque) and `[summary]`.
 
 use super::{SolverKind, SolverOptions};
-use crate::model::{Model, NodeKind};
+use crate::model::{MAX_MAGNITUDE, Model, NodeKind, toml_syntax_message};
 use serde::Deserialize;
 use std::path::{Path, PathBuf};
 
 /// The only format string this version reads.
 pub const SCENARIO_FORMAT: &str = "driveline-scenario/1";
 
+/// Shortest internal step, s: below it a second takes more than 10^8 steps.
+pub const MIN_STEP: f64 = 1e-8;
+/// Longest internal step, s: above it no driveline mode is resolved.
+pub const MAX_STEP: f64 = 1.0;
+
 /// A scenario file that cannot be read or is not valid; each names the file and the field.
 #[derive(Debug, thiserror::Error)]
 pub enum ScenarioError {
     /// The file could not be read.
-    #[error("{file}: cannot read the scenario file: {source}")]
+    #[error("{file}: cannot read the scenario file: {cause}")]
     Io {
         /// Scenario file.
         file: String,
-        /// The I/O error.
-        source: std::io::Error,
+        /// The I/O error (in the message, not a source: a chain of causes would repeat it).
+        cause: std::io::Error,
     },
     /// Not valid TOML, a wrong value type, a missing or an unknown field.
     #[error("{file}: {message}")]
@@ -239,9 +244,9 @@ impl Scenario {
     /// Reads and validates a scenario file.
     pub fn from_path(path: &Path) -> Result<Scenario, ScenarioError> {
         let file = path.display().to_string();
-        let text = std::fs::read_to_string(path).map_err(|source| ScenarioError::Io {
+        let text = std::fs::read_to_string(path).map_err(|cause| ScenarioError::Io {
             file: file.clone(),
-            source,
+            cause,
         })?;
         Scenario::from_toml_str(&text, &file, path.parent())
     }
@@ -262,7 +267,8 @@ impl Scenario {
             field: field.to_string(),
             reason,
         };
-        let table: toml::Table = toml::from_str(text).map_err(|e| syntax(e.to_string()))?;
+        let table: toml::Table =
+            toml::from_str(text).map_err(|e| syntax(toml_syntax_message(text, &e)))?;
         let format = table.get("format").and_then(|v| v.as_str()).unwrap_or("");
         if format != SCENARIO_FORMAT {
             return Err(invalid(
@@ -289,6 +295,23 @@ impl Scenario {
             }
         };
         let step = positive("step", raw.step)?;
+        if !(MIN_STEP..=MAX_STEP).contains(&step) {
+            return Err(invalid(
+                "step",
+                format!("{step:e} s is out of range: from {MIN_STEP:e} s to {MAX_STEP} s"),
+            ));
+        }
+        // Magnitudes beyond the model's bound overflow the solution's products.
+        let bounded = |field: &str, x: f64| {
+            if x.is_finite() && x.abs() <= MAX_MAGNITUDE {
+                Ok(())
+            } else {
+                Err(invalid(
+                    field,
+                    format!("{x:e} is out of range: at most {MAX_MAGNITUDE:e} in magnitude"),
+                ))
+            }
+        };
         let duration = positive("duration", raw.duration)?;
         let output_interval = match raw.output_interval {
             None => step,
@@ -304,9 +327,7 @@ impl Scenario {
                 oi
             }
         };
-        if !(raw.initial_rpm.is_finite()) {
-            return Err(invalid("initial_rpm", "must be a finite number".into()));
-        }
+        bounded("initial_rpm", raw.initial_rpm)?;
         let solver = match raw.solver.as_deref() {
             None => None,
             Some("pseudo-modal") => Some(SolverKind::PseudoModal),
@@ -408,8 +429,9 @@ impl Scenario {
             if rows.is_empty() {
                 return Err(invalid(field, "the table is empty".into()));
             }
-            if rows.iter().any(|r| !r.0.is_finite() || !r.1.is_finite()) {
-                return Err(invalid(field, "every value must be finite".into()));
+            for (t, torque) in rows {
+                bounded(field, *t)?;
+                bounded(field, *torque)?;
             }
             if let Some(w) = rows.windows(2).position(|w| w[1].0 <= w[0].0) {
                 return Err(invalid(
@@ -417,20 +439,16 @@ impl Scenario {
                     format!("times must increase (row {})", w + 2),
                 ));
             }
-        } else if let MeanTorque::Constant(c) = mean
-            && !c.is_finite()
-        {
-            return Err(invalid("excitation.mean_torque", "must be finite".into()));
+        } else if let MeanTorque::Constant(c) = mean {
+            bounded("excitation.mean_torque", c)?;
         }
         for (i, o) in ex.orders.iter().enumerate() {
-            if ![o.order, o.amplitude, o.phase]
-                .iter()
-                .all(|x| x.is_finite())
-            {
-                return Err(invalid(
-                    "excitation.orders",
-                    format!("entry {}: values must be finite", i + 1),
-                ));
+            for (name, x) in [
+                ("order", o.order),
+                ("amplitude", o.amplitude),
+                ("phase", o.phase),
+            ] {
+                bounded(&format!("excitation.orders[{}].{name}", i + 1), x)?;
             }
         }
         let raw_summary = raw.summary.unwrap_or(RawSummary {
