@@ -1,6 +1,6 @@
 //! Modal analysis: all modes of a 200-DOF chain (tridiagonal solver, and the dense one for
-//! comparison), the lowest 20 of a 2000-DOF chain, and the paper's test rig. Run with
-//! `cargo bench --bench modal`.
+//! comparison), the lowest 20 of a 2000-DOF chain, the lowest 10 of a 10 000-DOF chain, and
+//! the paper's test rig. Run with `cargo bench --bench modal`.
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use driveline::assembly::Assembly;
@@ -34,6 +34,15 @@ fn bench(c: &mut Criterion) {
             b.iter(|| modal::solve(black_box(&asm), &cfg, count).expect("modes"))
         });
     }
+    // Large enough that an O(n²) step would show: ten samples.
+    let asm = Assembly::new(&chain(10_000)).expect("assembles");
+    let cfg = Configuration::default_for(&asm);
+    let mut group = c.benchmark_group("modal: large chain");
+    group.sample_size(10);
+    group.bench_function("chain 10000 DOFs, lowest 10", |b| {
+        b.iter(|| modal::solve(black_box(&asm), &cfg, Some(10)).expect("modes"))
+    });
+    group.finish();
     let asm = Assembly::new(&chain(200)).expect("assembles");
     let cfg = Configuration::default_for(&asm);
     c.bench_function("modal: chain 200 DOFs, all modes, dense solver", |b| {

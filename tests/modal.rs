@@ -205,15 +205,16 @@ fn free_free_fe_chain_matches_the_discrete_dispersion_relation() {
 
 #[test]
 fn lowest_modes_of_a_large_chain_by_subspace_iteration_match_the_closed_form() {
-    let big_n = 1500; // above the dense limit: sparse block shift-invert Krylov iteration
+    // Above the dense limit; a chain goes through the tridiagonal solver, the sparse block
+    // shift-invert Krylov iteration is asked for explicitly.
+    let big_n = 1500;
     let (k_e, i_e) = (1.0e4 * big_n as f64, 0.5 / big_n as f64);
     let m = model(&chain(big_n, "consistent"));
     let asm = Assembly::new(&m).unwrap();
     assert!(asm.reduced_dim > modal::DENSE_LIMIT);
     let cfg = Configuration::default_for(&asm);
     let sys = LinearSystem::new(&asm, &cfg);
-    assert_eq!(modal::method(&asm, &sys, Some(20)), modal::Method::Krylov);
-    let modes = modal::solve(&asm, &cfg, Some(20)).unwrap();
+    let modes = modal::solve_system_with(&asm, &sys, Some(20), modal::Method::Krylov).unwrap();
     let exact: Vec<f64> = (0..20)
         .map(|n| {
             let t = n as f64 * PI / big_n as f64;
@@ -870,4 +871,104 @@ fn a_soft_coupling_between_stiff_shafts_is_conditioned_by_the_stiffness_ratio() 
     // which bounds the residual of the orthogonalized pair by about that, relative.
     assert!(a.orthonormality < 1e-10, "{a:?}");
     assert!(a.residual < 1e-12, "{a:?}");
+}
+
+/// The eigenvalues of the free-free chain of `chain(big_n, mass_model)`: with `u_i = cos(i t)`
+/// an interior row of `K u = l M u` reads `k_e (2 - 2 cos t) = l i_e (4 + 2 cos t) / 6`
+/// (consistent) or `l i_e` (lumped); a free end's row is half an interior row with
+/// `u_-1 = u_1`, and the far end's needs `sin(N t) = 0`: `t = n pi / N`, n = 0..=N. Written
+/// with `1 - cos t = 2 sin²(t / 2)`, exact for the low modes.
+fn chain_eigenvalue(big_n: usize, mass_model: &str, n: usize) -> f64 {
+    let (k_e, i_e) = (1.0e4 * big_n as f64, 0.5 / big_n as f64);
+    let half = 2.0 * (0.5 * n as f64 * PI / big_n as f64).sin().powi(2);
+    match mass_model {
+        "consistent" => 6.0 * k_e / i_e * half / (3.0 - half),
+        _ => 2.0 * k_e / i_e * half,
+    }
+}
+
+#[test]
+fn lowest_modes_of_a_very_long_chain_match_the_discrete_dispersion_relation() {
+    // 10 000 elements, the lowest 10 modes: O(k n) by the tridiagonal solver. The entries of
+    // `K - s M` are rounded at the scale of the stiffest coupling, so a low eigenvalue is
+    // determined to about eps w²_max / w², relative (w²_max / w²_1 = 12 (N / pi)² = 1.2e8
+    // for the consistent mass: 2.7e-8), half of that in frequency. Asserted per mode: the
+    // frequency within eps w²_max / (2 w²) (measured: 0.11 and 0.17 of it, consistent and
+    // lumped), the rigid-body mode at zero.
+    let big_n = 10_000;
+    for mass_model in ["consistent", "lumped"] {
+        let m = model(&chain(big_n, mass_model));
+        let asm = Assembly::new(&m).unwrap();
+        let cfg = Configuration::default_for(&asm);
+        let sys = LinearSystem::new(&asm, &cfg);
+        assert_eq!(
+            modal::method(&asm, &sys, Some(10)),
+            modal::Method::Tridiagonal
+        );
+        let modes = modal::solve(&asm, &cfg, Some(10)).unwrap();
+        assert_eq!(modes.len(), 10);
+        assert_eq!(modes.shapes.ncols(), 10);
+        assert_eq!(modes.eigenvalues[0], 0.0);
+        let top = chain_eigenvalue(big_n, mass_model, big_n);
+        let f = modes.frequencies_hz();
+        let mut worst = 0.0f64;
+        for (n, &f) in f.iter().enumerate().skip(1) {
+            let l = chain_eigenvalue(big_n, mass_model, n);
+            let error = (f - hz(l)).abs() / hz(l);
+            let bound = 0.5 * f64::EPSILON * top / l;
+            worst = worst.max(error / bound);
+            assert!(error <= bound, "{mass_model} mode {n}: {f} vs {} Hz", hz(l));
+        }
+        eprintln!("{mass_model}: worst frequency error {worst:.3} of eps w²_max / (2 w²)");
+        assert_m_orthonormal(&asm, &cfg, &modes, 1e-8);
+    }
+}
+
+#[test]
+fn lowest_modes_of_a_chain_by_the_tridiagonal_solver_match_the_dense_and_krylov_ones() {
+    // The lowest 20 modes of a 1500-element chain, above the dense limit: the tridiagonal
+    // solver on request (O(k n)) against the dense solution of all modes and the block
+    // Krylov iteration. Each is backward stable at the scale of the stiffest coupling, so the
+    // eigenvalues agree to about eps w²_max / w² relative (6e-10 at the first elastic mode)
+    // and the shapes to about eps w²_max / gap (2e-10 between the first two, in the M-norm):
+    // both asserted 1e-9 (measured against the dense solver: 8e-11 and 2e-11 at most). The
+    // Krylov iteration stops when its Ritz values settle to 1e-11, relative; the error of its
+    // vectors enters the Ritz values squared, so they are only as close as about the square
+    // root of that, 3e-6: its shapes are asserted within 1e-6 (measured: 9e-8 at most).
+    let big_n = 1500;
+    let m = model(&chain(big_n, "consistent"));
+    let asm = Assembly::new(&m).unwrap();
+    let cfg = Configuration::default_for(&asm);
+    let sys = LinearSystem::new(&asm, &cfg);
+    assert_eq!(
+        modal::method(&asm, &sys, Some(20)),
+        modal::Method::Tridiagonal
+    );
+    let fast = modal::solve(&asm, &cfg, Some(20)).unwrap();
+    let top = chain_eigenvalue(big_n, "consistent", big_n);
+    let mm = dense(asm.reduced_dim, &asm.mass_reduced);
+    for (method, shape_tolerance) in [(modal::Method::Dense, 1e-9), (modal::Method::Krylov, 1e-6)] {
+        let other = modal::solve_system_with(&asm, &sys, Some(20), method).unwrap();
+        assert_eq!(other.len(), 20);
+        let mut worst = (0.0f64, 0.0f64);
+        for k in 0..20 {
+            let (a, b) = (fast.eigenvalues[k], other.eigenvalues[k]);
+            assert!(
+                (a - b).abs() <= 1e-9 * b.max(1e-8 * top),
+                "{method:?} mode {k}: {a} vs {b}"
+            );
+            worst.0 = worst.0.max((a - b).abs() / b.max(1e-8 * top));
+            // Shapes up to sign, both M-normalized: the M-norm of their difference.
+            let (a, b) = (fast.shapes.col(k), other.shapes.col(k));
+            let sign = (a.transpose() * &mm * b).signum();
+            let d = a - sign * b;
+            let difference = (d.transpose() * &mm * &d).sqrt();
+            worst.1 = worst.1.max(difference);
+            assert!(
+                difference <= shape_tolerance,
+                "{method:?} mode {k}: shapes {difference:e} apart"
+            );
+        }
+        eprintln!("{method:?}: worst eigenvalue and shape differences {worst:?}");
+    }
 }

@@ -2,13 +2,13 @@
 //! configuration, mode shapes at every node, and each mode's energy distribution.
 //!
 //! [`solve_system`] picks the solver ([`method`] tells which):
-//! - a few modes (at most a third) of a system above [`DENSE_LIMIT`] coordinates: block
+//! - when every coordinate couples (in `K` or `M`) to at most two others without closing a
+//!   loop, as along shaft chains: the pencil is tridiagonal in path order, and Sturm counts,
+//!   Laguerre steps and twisted factorizations give the lowest `k` modes in O(k n) time and
+//!   memory, all of them in O(n²), whatever the size (see `tridiagonal`; it hands over to the
+//!   dense solver should an eigenvalue repeat within one chain);
+//! - else a few modes (at most a third) of a system above [`DENSE_LIMIT`] coordinates: block
 //!   shift-invert Krylov iteration on a sparse Cholesky factorization (see `krylov`);
-//! - otherwise, when every coordinate couples (in `K` or `M`) to at most two others without
-//!   closing a loop, as along shaft chains: the pencil is tridiagonal in path order, and Sturm
-//!   counts, Laguerre steps and twisted factorizations give all modes in O(n²) (see
-//!   `tridiagonal`; it hands over to the dense solver should an eigenvalue repeat within one
-//!   chain);
 //! - else densely: Cholesky of `K + s M`, self-adjoint eigensolver of the shift-invert form
 //!   (see `dense`), O(n³).
 //!
@@ -26,7 +26,8 @@ use crate::assembly::Assembly;
 use crate::laws::{Configuration, LinearSystem};
 use faer::Mat;
 
-/// Above this many reduced coordinates, a request for a few modes uses the block Krylov solver.
+/// Above this many reduced coordinates, a request for a few modes of a system that is not a
+/// chain uses the block Krylov solver.
 pub const DENSE_LIMIT: usize = 600;
 
 /// Frequencies below this, in Hz, are reported as rigid-body modes.
@@ -127,8 +128,8 @@ pub enum Method {
 }
 
 /// The method [`solve_system`] uses: the tridiagonal solver when the coupling graph is a set
-/// of paths, else the dense one; the Krylov solver for a few modes of a system above
-/// [`DENSE_LIMIT`].
+/// of paths; else the Krylov solver for a few modes of a system above [`DENSE_LIMIT`], the
+/// dense one otherwise.
 pub fn method(assembly: &Assembly, system: &LinearSystem, count: Option<usize>) -> Method {
     plan(assembly, system, count).0
 }
@@ -139,18 +140,26 @@ fn plan(
     count: Option<usize>,
 ) -> (Method, Option<tridiagonal::Pencil>) {
     let n = assembly.reduced_dim;
-    let wanted = count.unwrap_or(n).min(n);
-    if n > DENSE_LIMIT && 3 * wanted <= n {
-        return (Method::Krylov, None);
-    }
     match tridiagonal::Pencil::new(n, &system.stiffness, &assembly.mass_reduced) {
         Some(p) => (Method::Tridiagonal, Some(p)),
-        None => (Method::Dense, None),
+        None => (general(n, count), None),
+    }
+}
+
+/// The method for a pencil that is not tridiagonal: Krylov for a few modes of a large system,
+/// else dense.
+fn general(n: usize, count: Option<usize>) -> Method {
+    let wanted = count.unwrap_or(n).min(n);
+    if n > DENSE_LIMIT && 3 * wanted <= n {
+        Method::Krylov
+    } else {
+        Method::Dense
     }
 }
 
 /// Solves the eigenproblem of an already linearized system with the method of [`method`];
-/// should the tridiagonal solver meet an eigenvalue repeated within one chain, the dense one.
+/// should the tridiagonal solver meet an eigenvalue repeated within one chain, the method of
+/// a pencil that is not tridiagonal (Krylov for a few modes of a large system, else dense).
 pub fn solve_system(
     assembly: &Assembly,
     system: &LinearSystem,
@@ -158,9 +167,12 @@ pub fn solve_system(
 ) -> Result<Modes, ModalError> {
     match plan(assembly, system, count) {
         (Method::Tridiagonal, Some(pencil)) => match solve_tridiagonal(assembly, &pencil, count) {
-            Err(ModalError::NoConvergence { .. }) => {
-                solve_system_with(assembly, system, count, Method::Dense)
-            }
+            Err(ModalError::NoConvergence { .. }) => solve_system_with(
+                assembly,
+                system,
+                count,
+                general(assembly.reduced_dim, count),
+            ),
             result => result,
         },
         (method, _) => solve_system_with(assembly, system, count, method),

@@ -1,4 +1,7 @@
-//! Generalized eigensolution of a tridiagonal pencil in O(n²) for all modes.
+//! Generalized eigensolution of a tridiagonal pencil: the lowest `k` modes in O(k n) time and
+//! memory (counts and Laguerre steps at O(k) shifts, one twisted factorization per mode, the
+//! shapes stored as n x k), plus O(c² n) for the Gram-Schmidt of a cluster of `c` modes; all
+//! modes in O(n²).
 //!
 //! A shaft chain discretized into segments couples each coordinate to at most two others: in
 //! the order of the path (found from the coupling graph) both `K` and `M` are tridiagonal.
