@@ -972,3 +972,48 @@ fn lowest_modes_of_a_chain_by_the_tridiagonal_solver_match_the_dense_and_krylov_
         eprintln!("{method:?}: worst eigenvalue and shape differences {worst:?}");
     }
 }
+
+#[test]
+fn modal_command_prints_the_lowest_fifty_modes_by_default() {
+    // A 60-element chain: 61 coordinates, 50 modes unless more are asked for.
+    let dir = std::env::temp_dir().join(format!("driveline-modal-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join("chain.toml");
+    std::fs::write(&path, chain(60, "consistent")).unwrap();
+    let run = |extra: &[&str]| -> serde_json::Value {
+        let out = std::process::Command::new(env!("CARGO_BIN_EXE_driveline"))
+            .arg("modal")
+            .arg(&path)
+            .arg("--json")
+            .args(extra)
+            .output()
+            .unwrap();
+        assert!(
+            out.status.success(),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        serde_json::from_slice(&out.stdout).unwrap()
+    };
+    let modes = |v: &serde_json::Value| v["modes"].as_array().unwrap().len();
+    let default = run(&[]);
+    assert_eq!(default["dofs"], 61);
+    assert_eq!(modes(&default), 50);
+    assert_eq!(modes(&run(&["--modes", "7"])), 7);
+    let all = run(&["--modes", "1000"]);
+    assert_eq!(modes(&all), 61);
+    // The default's modes are the lowest of all.
+    for k in 0..50 {
+        let (a, b) = (&default["modes"][k], &all["modes"][k]);
+        assert_eq!(a["index"], k);
+        let (fa, fb) = (
+            a["frequency_hz"].as_f64().unwrap(),
+            b["frequency_hz"].as_f64().unwrap(),
+        );
+        assert!(
+            (fa - fb).abs() <= 1e-12 * fb.max(1.0),
+            "mode {k}: {fa} vs {fb}"
+        );
+    }
+    std::fs::remove_dir_all(&dir).unwrap();
+}

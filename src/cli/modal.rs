@@ -3,8 +3,12 @@
 use driveline::assembly::Assembly;
 use driveline::laws::Configuration;
 use driveline::modal::{self, RIGID_BODY_HZ, mode_energy};
-use serde_json::{Map, Value, json};
+use serde::{Serialize, Serializer};
+use std::io::{BufWriter, Write};
 use std::path::PathBuf;
+
+/// Modes computed and printed when `--modes` is not given.
+const DEFAULT_MODES: usize = 50;
 
 #[derive(clap::Args)]
 pub struct Args {
@@ -14,19 +18,54 @@ pub struct Args {
     /// mesh: contact, coast or open). Default: first drive stage, every mesh in contact.
     #[arg(long, default_value = "")]
     configuration: String,
-    /// Number of lowest modes to compute and print (default: all).
-    #[arg(long)]
-    modes: Option<usize>,
+    /// Number of lowest modes to compute and print (all when the model has fewer coordinates)
+    ///
+    /// The default, 50, covers every mode of the shipped drivelines (6 to 27 coordinates) and
+    /// more than the 20 the transient keeps by default, while bounding the cost and the output
+    /// of a finely meshed shaft, whose higher modes are the mesh's rather than the driveline's:
+    /// both grow as modes times nodes (a 1000-node chain prints 50 shapes, not 1000).
+    #[arg(long, default_value_t = DEFAULT_MODES)]
+    modes: usize,
     /// Print one JSON object instead of a table.
     #[arg(long)]
     json: bool,
+}
+
+/// The JSON object of the command (DESIGN.md and README), in its key order.
+#[derive(Serialize)]
+struct Output<'a> {
+    model: &'a str,
+    dofs: usize,
+    nodes: usize,
+    configuration: String,
+    rigid_body_modes: usize,
+    modes: Vec<ModeJson<'a>>,
+}
+
+/// One mode of [`Output`].
+#[derive(Serialize)]
+struct ModeJson<'a> {
+    index: usize,
+    frequency_hz: f64,
+    shape: ByName<'a>,
+    kinetic_energy: ByName<'a>,
+    strain_energy: ByName<'a>,
+}
+
+/// Values keyed by node or element name: a JSON object serialized entry by entry.
+struct ByName<'a>(&'a [&'a str], &'a [f64]);
+
+impl Serialize for ByName<'_> {
+    fn serialize<S: Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
+        serializer.collect_map(self.0.iter().zip(self.1))
+    }
 }
 
 pub fn run(args: Args) -> anyhow::Result<()> {
     let model = super::load_model(args.model.as_ref())?;
     let assembly = Assembly::new(&model)?;
     let configuration = Configuration::parse(&assembly, &args.configuration)?;
-    let modes = modal::solve(&assembly, &configuration, args.modes)?;
+    let modes = modal::solve(&assembly, &configuration, Some(args.modes))?;
     let frequencies = modes.frequencies_hz();
     let mut list = Vec::new();
     for (k, &f) in frequencies.iter().enumerate() {
@@ -42,30 +81,30 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         list.push((k, f, shape, energy));
     }
     if args.json {
-        let by_node = |values: &[f64]| -> Map<String, Value> {
-            assembly
-                .dofs
+        let nodes: Vec<&str> = assembly.dofs.iter().map(|d| d.name.as_str()).collect();
+        let elements: Vec<&str> = assembly.element_names.iter().map(|n| n.as_str()).collect();
+        let out = Output {
+            model: &model.name,
+            dofs: assembly.reduced_dim,
+            nodes: assembly.dofs.len(),
+            configuration: configuration.describe(&assembly),
+            rigid_body_modes: modes.rigid_body_count(),
+            modes: list
                 .iter()
-                .zip(values)
-                .map(|(d, &v)| (d.name.clone(), json!(v)))
-                .collect()
+                .map(|(k, f, shape, energy)| ModeJson {
+                    index: *k,
+                    frequency_hz: *f,
+                    shape: ByName(&nodes, shape),
+                    kinetic_energy: ByName(&nodes, &energy.kinetic),
+                    strain_energy: ByName(&elements, &energy.strain),
+                })
+                .collect(),
         };
-        let out = json!({
-            "model": model.name,
-            "dofs": assembly.reduced_dim,
-            "nodes": assembly.dofs.len(),
-            "configuration": configuration.describe(&assembly),
-            "rigid_body_modes": modes.rigid_body_count(),
-            "modes": list.iter().map(|(k, f, shape, energy)| json!({
-                "index": k,
-                "frequency_hz": f,
-                "shape": by_node(shape),
-                "kinetic_energy": by_node(&energy.kinetic),
-                "strain_energy": assembly.element_names.iter().zip(&energy.strain)
-                    .map(|(n, &v)| (n.clone(), json!(v))).collect::<Map<String, Value>>(),
-            })).collect::<Vec<_>>(),
-        });
-        println!("{}", serde_json::to_string_pretty(&out)?);
+        // Written as it is serialized: the output of a large model is never held as a tree.
+        let mut stdout = BufWriter::new(std::io::stdout().lock());
+        serde_json::to_writer_pretty(&mut stdout, &out)?;
+        writeln!(stdout)?;
+        stdout.flush()?;
         return Ok(());
     }
     println!(
