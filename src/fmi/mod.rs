@@ -258,9 +258,10 @@ impl Instance {
     }
 
     /// `fmi2SetDebugLogging` / `fmi3SetDebugLogging` with the category names: none, logging
-    /// on or off with every category enabled; on with names, only those categories enabled;
-    /// off with names, those disabled and the others kept. An unknown name changes nothing
-    /// and is an error naming it and the known ones.
+    /// on or off with every category enabled; on with names, only those categories enabled,
+    /// except that errors (Error, Fatal) stay logged unless their own category was switched
+    /// off; off with names, those disabled and the others kept. An unknown name changes
+    /// nothing and is an error naming it and the known ones.
     pub(crate) fn set_debug_logging(&mut self, on: bool, names: &[&str]) -> Result<(), SlaveError> {
         let mut listed = [false; 5];
         for name in names {
@@ -278,7 +279,10 @@ impl Instance {
             self.categories = [true; 5];
         } else if on {
             self.logging_on = true;
-            self.categories = listed;
+            let errors = [Status::Error as usize, Status::Fatal as usize];
+            for (k, (enabled, listed)) in self.categories.iter_mut().zip(listed).enumerate() {
+                *enabled = listed || (errors.contains(&k) && *enabled);
+            }
         } else {
             for (enabled, listed) in self.categories.iter_mut().zip(listed) {
                 *enabled &= !listed;

@@ -14,6 +14,8 @@
 
 use super::variables::{Binding, Causality, Param, VarType, VariableTable, apply_parameters};
 use crate::model::Model;
+use crate::transient::run::MAX_TRANSIENT_COORDINATES;
+use crate::transient::scenario::{MAX_STEP, MIN_STEP};
 use crate::transient::{Simulator, SimulatorState, SolverOptions, TransientError};
 
 /// FMI status of a failed call.
@@ -113,6 +115,20 @@ pub enum SlaveError {
         kept: f64,
         /// The engine error.
         source: Box<TransientError>,
+    },
+    /// A communication step that needs more internal steps than one call may take.
+    #[error(
+        "communicationStepSize = {step:e} needs {steps:e} internal steps of solver.step = {internal:e}; one call takes at most {limit} (split it into shorter communication steps)"
+    )]
+    TooManySteps {
+        /// Step requested.
+        step: f64,
+        /// The internal step.
+        internal: f64,
+        /// Internal steps it would take.
+        steps: f64,
+        /// [`MAX_STEPS_PER_CALL`].
+        limit: u64,
     },
     /// A step that would end past the experiment's stop time.
     #[error("the step would end at t = {end}, past stopTime = {stop}")]
@@ -304,6 +320,11 @@ impl Reader<'_> {
     }
 }
 
+/// Most internal steps one `doStep` may take (10 s of simulated time at the default step;
+/// about 5 s of computing for the compact car): a longer call would not return in a time an
+/// importer waits for.
+pub const MAX_STEPS_PER_CALL: u64 = 100_000;
+
 /// Default engine speed at the start, rpm (the `initial_rpm` start value).
 pub const DEFAULT_INITIAL_RPM: f64 = 1000.0;
 
@@ -456,6 +477,11 @@ impl Slave {
                     source: Box::new(source),
                 }
             })?;
+            crate::assembly::Assembly::new(&model)
+                .and_then(|a| {
+                    a.check_size(&model, "a transient simulation", MAX_TRANSIENT_COORDINATES)
+                })
+                .map_err(TransientError::from)?;
             let mut sim = Simulator::new(&model, self.options())?;
             sim.initialize(self.param_value(&Param::InitialRpm), self.values[1])?;
             self.engine = Some(sim);
@@ -468,7 +494,16 @@ impl Slave {
     /// Returns the engine's warnings (an initial state that did not settle, a step long for
     /// the highest retained mode).
     pub fn exit_initialization(&mut self) -> Result<Vec<String>, SlaveError> {
-        let warnings = self.ensure_engine()?.warnings().to_vec();
+        let modes = self.param_value(&Param::Modes);
+        let engine = self.ensure_engine()?;
+        let mut warnings = engine.warnings().to_vec();
+        let available = engine.assembly().reduced_dim;
+        if modes > available as f64 {
+            warnings.push(format!(
+                "solver.modes = {modes} exceeds the {available} modes of the model: all \
+                 {available} are retained"
+            ));
+        }
         self.initialized = true;
         Ok(warnings)
     }
@@ -577,7 +612,9 @@ impl Slave {
                 });
             }
             let range = match &v.binding {
-                Binding::Param(Param::Step) if x <= 0.0 => Some("must be positive"),
+                Binding::Param(Param::Step) if !(MIN_STEP..=MAX_STEP).contains(&x) => {
+                    Some("must be a positive step from 1e-8 s to 1 s")
+                }
                 Binding::Param(Param::Modes) if x < 1.0 => Some("must be at least 1"),
                 Binding::Param(Param::ModalDamping) if !(0.0..1.0).contains(&x) => {
                     Some("must be in [0, 1)")
@@ -633,6 +670,14 @@ impl Slave {
             let full = ratio.floor();
             (full as u64, h - full * internal)
         };
+        if full.saturating_add(u64::from(rest > 0.0)) > MAX_STEPS_PER_CALL {
+            return Err(SlaveError::TooManySteps {
+                step: h,
+                internal,
+                steps: ratio.ceil(),
+                limit: MAX_STEPS_PER_CALL,
+            });
+        }
         if let Some(stop) = self.stop_time
             && t + h > stop + 1e-9 * stop.abs().max(internal)
         {

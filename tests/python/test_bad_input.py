@@ -95,3 +95,48 @@ def test_an_error_leaves_another_instance_alone(fmu):
     bad.step(0.0, 1e-3)
     good.close()
     bad.close()
+
+
+def test_a_step_of_too_many_internal_steps_is_refused(fmu):
+    inst = started(fmu)
+    expect_error(inst, lambda: inst.step(0.0, 1e300), "communicationStepSize = 1e300",
+                 "one call takes at most 100000")
+    inst.close()
+
+
+def test_an_internal_step_out_of_range_is_refused(fmu):
+    for h in (1e-12, 5e-324, 2.0):
+        inst = instance(fmu)
+        expect_error(inst, lambda: inst.start({"solver.step": h}), "solver.step",
+                     "from 1e-8 s to 1 s")
+        inst.close()
+
+
+def test_more_modes_than_the_model_has_are_clamped_with_a_warning(fmu):
+    inst = instance(fmu)
+    inst.enter({"initial_rpm": 1500.0, "solver.modes": 2**31 - 1})
+    assert inst.exit() == 1
+    text = " ".join(m[2] for m in inst.messages if m[0] == 1)
+    assert "solver.modes = 2147483647 exceeds the" in text, inst.messages
+    inst.step(0.0, 1e-3)
+    assert math.isfinite(inst.get("flywheel.speed")[0])
+    inst.close()
+
+
+def test_absurd_start_values_are_refused_by_name(fmu):
+    for name, value, words in (("vehicle.mass", 1e300, "at most 1e150"),
+                               ("mesh2.stiffness", 1e300, "at most 1e150"),
+                               ("suspension_left.stiffness", 0.0, "couples nothing")):
+        inst = instance(fmu)
+        expect_error(inst, lambda: inst.start({name: value}), name, words)
+        inst.close()
+
+
+def test_errors_are_logged_with_only_debug_messages_switched_on(fmu):
+    inst = instance(fmu)
+    inst.fmu.setDebugLogging(True, ["logAll"])
+    inst.start({"initial_rpm": 1500.0})
+    expect_error(inst, lambda: inst.set("engine_torque", math.nan), "engine_torque",
+                 "not a finite number")
+    assert all(m[1] == "logStatusError" for m in inst.errors()), inst.errors()
+    inst.close()

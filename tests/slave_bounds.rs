@@ -1,0 +1,80 @@
+//! The co-simulation slave bounds what one call may do: a communication step of too many
+//! internal steps and an internal step out of range are errors naming the value, and more
+//! retained modes than the model has are clamped with a warning.
+
+use driveline::fmi::slave::{MAX_STEPS_PER_CALL, Slave, SlaveError, Status};
+use driveline::fmi::variables::VarType;
+use driveline::model::Model;
+
+fn vr(slave: &Slave, name: &str) -> u32 {
+    slave.table().by_name(name).expect(name).value_reference
+}
+
+#[test]
+fn a_communication_step_of_too_many_internal_steps_is_an_error() {
+    let mut slave = Slave::new(Model::default_model());
+    slave.exit_initialization().unwrap();
+    for h in [1e300, (MAX_STEPS_PER_CALL + 1) as f64 * 1e-4] {
+        let start = std::time::Instant::now();
+        let e = slave.do_step(0.0, h).unwrap_err();
+        assert!(start.elapsed().as_secs_f64() < 1.0);
+        assert!(matches!(e, SlaveError::TooManySteps { .. }), "{e:?}");
+        assert_eq!(e.status(), Status::Error);
+        let text = e.to_string();
+        assert!(
+            text.contains("one call takes at most 100000") && text.contains("solver.step = 1e-4"),
+            "{text}"
+        );
+        assert_eq!(slave.time(), 0.0);
+    }
+    slave.do_step(0.0, 1e-3).unwrap();
+}
+
+#[test]
+fn an_internal_step_out_of_range_is_refused_by_name() {
+    let mut slave = Slave::new(Model::default_model());
+    let step = vr(&slave, "solver.step");
+    for h in [1e-12, 5e-324, 2.0, 0.0] {
+        let e = slave
+            .set(&[step], &[h], VarType::Real)
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.contains("'solver.step'") && e.contains("from 1e-8 s to 1 s"),
+            "{e}"
+        );
+    }
+    slave.set(&[step], &[1e-8], VarType::Real).unwrap();
+}
+
+#[test]
+fn more_modes_than_the_model_has_are_clamped_with_a_warning() {
+    let mut slave = Slave::new(Model::default_model());
+    let modes = vr(&slave, "solver.modes");
+    slave
+        .set(&[modes], &[2_147_483_647.0], VarType::Integer)
+        .unwrap();
+    let warnings = slave.exit_initialization().unwrap();
+    assert!(
+        warnings
+            .iter()
+            .any(|w| w.starts_with("solver.modes = 2147483647 exceeds the 27 modes")),
+        "{warnings:?}"
+    );
+    slave.do_step(0.0, 1e-3).unwrap();
+}
+
+#[test]
+fn absurd_start_values_are_refused_by_name() {
+    for (name, value, words) in [
+        ("vehicle.mass", 1e300, "at most 1e150"),
+        ("mesh2.stiffness", 1e300, "at most 1e150"),
+        ("suspension_left.stiffness", 0.0, "couples nothing"),
+    ] {
+        let mut slave = Slave::new(Model::default_model());
+        let v = vr(&slave, name);
+        slave.set(&[v], &[value], VarType::Real).unwrap();
+        let e = slave.exit_initialization().unwrap_err().to_string();
+        assert!(e.contains(name) && e.contains(words), "{e}");
+    }
+}
