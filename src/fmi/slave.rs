@@ -321,8 +321,8 @@ impl Reader<'_> {
 }
 
 /// Most internal steps one `doStep` may take (10 s of simulated time at the default step;
-/// about 5 s of computing for the compact car): a longer call would not return in a time an
-/// importer waits for.
+/// 1.4 s of computing for the compact car under a constant torque, measured with the CLI): a
+/// longer call would not return in a time an importer waits for.
 pub const MAX_STEPS_PER_CALL: u64 = 100_000;
 
 /// Default engine speed at the start, rpm (the `initial_rpm` start value).
