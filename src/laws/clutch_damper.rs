@@ -4,16 +4,39 @@
 //! Drive stage `i` (1-based) holds for `u_{i-1} <= gamma < u_i` (`u_0 = 0`; the last stage
 //! continues beyond its limit), coast stage `i` for `-u_i < gamma <= -u_{i-1}`, with
 //! `gamma = 0` in drive stage 1. The characteristic is continuous between stages and jumps by
-//! the preloads at `gamma = 0`: `T(0+) = P_d`, `T(0-) = -P_r`.
+//! the preloads at `gamma = 0`: `T(0+) = P_d`, `T(0-) = -P_r`. A torque inside that band holds
+//! the damper at zero deflection ([`ClutchSide::Held`]): a stiff spring of [`held_stiffness`]
+//! whose deflection measures the reaction, left through `P_d` (drive stage 1) or `-P_r` (coast
+//! stage 1).
 
 use super::{ClutchSide, ClutchState, LinearPiece};
 use crate::model::{ClutchDamper, ClutchStage};
 use std::f64::consts::PI;
 
+/// Stiffness of a damper held at zero deflection, relative to its stiffest stage: it then
+/// deflects by its reaction over this stiffness (4 N·m on 2e8 N·m/rad: 2e-8 rad for the example
+/// car), and its mode lies far above the modes the integrators resolve.
+const HELD_STIFFNESS_RATIO: f64 = 1e4;
+
+/// The stiffness of the spring that holds a damper at zero deflection ([`ClutchSide::Held`]).
+pub fn held_stiffness(c: &ClutchDamper) -> f64 {
+    HELD_STIFFNESS_RATIO
+        * c.drive
+            .iter()
+            .chain(&c.coast)
+            .fold(0.0f64, |m, s| m.max(s.stiffness))
+}
+
+/// The preload band `(-P_r, P_d)`: the torques a damper held at zero deflection passes.
+pub fn preload_band(c: &ClutchDamper) -> (f64, f64) {
+    (-c.preload_coast, c.preload_drive)
+}
+
 fn stages(c: &ClutchDamper, side: ClutchSide) -> &[ClutchStage] {
     match side {
         ClutchSide::Drive => &c.drive,
         ClutchSide::Coast => &c.coast,
+        ClutchSide::Held => &[],
     }
 }
 
@@ -41,6 +64,7 @@ pub fn stage_start(c: &ClutchDamper, state: ClutchState) -> (f64, f64) {
         match state.side {
             ClutchSide::Drive => c.preload_drive,
             ClutchSide::Coast => c.preload_coast,
+            ClutchSide::Held => return (0.0, 0.0),
         },
     );
     for s in &list[..state.stage] {
@@ -48,14 +72,18 @@ pub fn stage_start(c: &ClutchDamper, state: ClutchState) -> (f64, f64) {
         start = s.until;
     }
     match state.side {
-        ClutchSide::Drive => (start, torque),
         ClutchSide::Coast => (-start, -torque),
+        _ => (start, torque),
     }
 }
 
-/// The linear piece of a stage: stiffness `k_i`, damping `c_c`, offset `beta_i - k_i alpha_i`.
+/// The linear piece of a stage: stiffness `k_i`, damping `c_c`, offset `beta_i - k_i alpha_i`
+/// (held: [`held_stiffness`], no offset).
 pub fn piece(c: &ClutchDamper, state: ClutchState) -> LinearPiece {
-    let k = stages(c, state.side)[state.stage].stiffness;
+    let k = match state.side {
+        ClutchSide::Held => held_stiffness(c),
+        side => stages(c, side)[state.stage].stiffness,
+    };
     let (alpha, beta) = stage_start(c, state);
     LinearPiece {
         stiffness: k,
@@ -64,9 +92,12 @@ pub fn piece(c: &ClutchDamper, state: ClutchState) -> LinearPiece {
     }
 }
 
-/// Hysteresis width `H_i` of a stage.
+/// Hysteresis width `H_i` of a stage (none while held: the damper does not slide).
 pub fn hysteresis(c: &ClutchDamper, state: ClutchState) -> f64 {
-    stages(c, state.side)[state.stage].hysteresis
+    match state.side {
+        ClutchSide::Held => 0.0,
+        side => stages(c, side)[state.stage].hysteresis,
+    }
 }
 
 /// The smoothed dry-friction torque `(H_i/pi) atan(sigma gamma_dot)` of a stage.
@@ -76,7 +107,11 @@ pub fn friction(c: &ClutchDamper, state: ClutchState, gamma_dot: f64) -> f64 {
 
 /// Clutch torque of eq. 1 at deflection `gamma` and rate `gamma_dot`.
 pub fn torque(c: &ClutchDamper, gamma: f64, gamma_dot: f64) -> f64 {
-    let state = state_at(c, gamma);
+    torque_in(c, state_at(c, gamma), gamma, gamma_dot)
+}
+
+/// Clutch torque in `state` (a held damper's: its reaction).
+pub fn torque_in(c: &ClutchDamper, state: ClutchState, gamma: f64, gamma_dot: f64) -> f64 {
     let p = piece(c, state);
     p.stiffness * gamma + p.offset + p.damping * gamma_dot + friction(c, state, gamma_dot)
 }
@@ -108,8 +143,14 @@ pub fn potential(c: &ClutchDamper, gamma: f64) -> f64 {
 }
 
 /// Range `[low, high)` of deflections (for the coast side `(low, high]`) in which a stage is
-/// active; infinite beyond the last stage.
+/// active; infinite beyond the last stage. A held damper's: the deflections of its spring
+/// under the torques of the preload band.
 pub fn interval(c: &ClutchDamper, state: ClutchState) -> (f64, f64) {
+    if state.side == ClutchSide::Held {
+        let (low, high) = preload_band(c);
+        let k = held_stiffness(c);
+        return (low / k, high / k);
+    }
     let list = stages(c, state.side);
     let start = if state.stage == 0 {
         0.0
@@ -122,12 +163,14 @@ pub fn interval(c: &ClutchDamper, state: ClutchState) -> (f64, f64) {
         list[state.stage].until
     };
     match state.side {
-        ClutchSide::Drive => (start, end),
         ClutchSide::Coast => (-end, -start),
+        _ => (start, end),
     }
 }
 
-/// The stage entered when the deflection leaves `state` upwards (`upward`) or downwards.
+/// The stage entered when the deflection leaves `state` upwards (`upward`) or downwards (a
+/// held damper leaves into the first stage of either side; a crossing of zero from one side
+/// enters the other, the simulator deciding whether the damper is held instead).
 pub fn neighbour(state: ClutchState, upward: bool) -> ClutchState {
     match (state.side, upward, state.stage) {
         (ClutchSide::Drive, true, s) => ClutchState {
@@ -153,6 +196,14 @@ pub fn neighbour(state: ClutchState, upward: bool) -> ClutchState {
         (ClutchSide::Coast, true, s) => ClutchState {
             side: ClutchSide::Coast,
             stage: s - 1,
+        },
+        (ClutchSide::Held, true, _) => ClutchState {
+            side: ClutchSide::Drive,
+            stage: 0,
+        },
+        (ClutchSide::Held, false, _) => ClutchState {
+            side: ClutchSide::Coast,
+            stage: 0,
         },
     }
 }
@@ -237,6 +288,30 @@ mod tests {
         assert_eq!(interval(&c, c0), (-0.04, 0.0));
         assert_eq!(neighbour(c0, true), state_at(&c, 0.0));
         assert_eq!(neighbour(c0, false), state_at(&c, -0.1));
+    }
+
+    #[test]
+    fn a_held_damper_passes_the_preload_band_on_its_holding_spring() {
+        let c = clutch();
+        let held = ClutchState {
+            side: ClutchSide::Held,
+            stage: 0,
+        };
+        let k = held_stiffness(&c);
+        assert_eq!(k, 1e4 * 400.0);
+        let (low, high) = interval(&c, held);
+        // Its reaction is k gamma: the band's ends are -P_r and P_d.
+        assert!((torque_in(&c, held, low, 0.0) + 4.0).abs() < 1e-12);
+        assert!((torque_in(&c, held, high, 0.0) - 5.0).abs() < 1e-12);
+        assert_eq!(hysteresis(&c, held), 0.0);
+        // Leaving through either end enters the first stage of that side, whose torque there
+        // continues the reaction to within the holding spring's deflection.
+        let up = neighbour(held, true);
+        let down = neighbour(held, false);
+        assert_eq!(up, state_at(&c, 0.01));
+        assert_eq!(down, state_at(&c, -0.01));
+        assert!((torque_in(&c, up, high, 0.0) - 5.0).abs() < 1e-4);
+        assert!((torque_in(&c, down, low, 0.0) + 4.0).abs() < 1e-4);
     }
 
     #[test]

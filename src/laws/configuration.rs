@@ -11,6 +11,12 @@ pub enum ClutchSide {
     Drive,
     /// gamma < 0.
     Coast,
+    /// Held at zero deflection (stage 0): the torque it has to pass lies inside its preload
+    /// band `(-P_r, P_d)`, where the characteristic jumps, so that it stays at rest there as
+    /// a dry friction sticks (the Filippov solution). Realized as a stiff spring whose
+    /// deflection is the reaction torque over its stiffness
+    /// ([`crate::laws::clutch_damper::held_stiffness`]); left when the reaction leaves the band.
+    Held,
 }
 
 /// Active stage of a clutch damper.
@@ -195,6 +201,10 @@ impl fmt::Display for StateName {
                 side: ClutchSide::Coast,
                 stage,
             }) => write!(f, "coast{}", stage + 1),
+            State::Clutch(ClutchState {
+                side: ClutchSide::Held,
+                ..
+            }) => write!(f, "held"),
             State::Mesh(MeshState::Drive) => write!(f, "contact"),
             State::Mesh(MeshState::Coast) => write!(f, "coast"),
             State::Mesh(MeshState::Open) => write!(f, "open"),

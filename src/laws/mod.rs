@@ -52,6 +52,17 @@ pub fn force(law: &LawSpec, delta: f64, delta_dot: f64) -> f64 {
     }
 }
 
+/// The generalized force of a coupling's law in the state the simulation has it in: the law
+/// itself, but for a clutch damper held at zero deflection, whose force is its reaction.
+pub fn force_in(law: &LawSpec, state: State, delta: f64, delta_dot: f64) -> f64 {
+    match (law, state) {
+        (LawSpec::Clutch(c), State::Clutch(s)) if s.side == ClutchSide::Held => {
+            clutch_damper::torque_in(c, s, delta, delta_dot)
+        }
+        _ => force(law, delta, delta_dot),
+    }
+}
+
 /// The state a coupling's law is in at deflection `delta`.
 pub fn state_at(law: &LawSpec, delta: f64) -> State {
     match law {

@@ -892,7 +892,10 @@ fn retained_modes(
     for (c, &state) in asm.couplings.iter().zip(&cfg.states) {
         let closed = match (&c.law, state) {
             (LawSpec::Backlash { .. }, State::Mesh(m)) => m != crate::laws::MeshState::Open,
-            (LawSpec::Clutch(_), _) => true,
+            // A held clutch's flexibility is that of its holding spring, whose mode the
+            // basis drops: its deflection (the reaction over that stiffness) is then the
+            // residual flexibility's static response, the constraint's reaction.
+            (LawSpec::Clutch(_), State::Clutch(s)) => s.side != crate::laws::ClutchSide::Held,
             _ => false,
         };
         if !closed {

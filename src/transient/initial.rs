@@ -3,17 +3,12 @@
 
 use super::TransientError;
 use super::basis::{SmoothSource, smooth_law};
-use crate::assembly::{Assembly, Coupling, LawSpec};
-use crate::laws::{self, Configuration, LinearSystem, MeshState, State};
+use crate::assembly::{Assembly, LawSpec};
+use crate::laws::{self, ClutchSide, ClutchState, Configuration, LinearSystem, MeshState, State};
 use crate::modal;
 
 /// Iterations of the configuration fixed point before giving up.
 const MAX_ITERATIONS: usize = 100;
-
-/// Stiffness of a clutch damper held at zero deflection in the static solve, relative to its
-/// stiffest stage: it then deflects by its torque over this stiffness (4 N·m on 2e8 N·m/rad:
-/// 2e-8 rad for the example car), zero for the dynamics that start from it.
-const LOCK: f64 = 1e4;
 
 /// Whether `a` and `b` are states of a clutch damper on either side of zero deflection: a
 /// static torque inside its preload band (`-P_r < T < P_d`) puts the drive side's solution on
@@ -21,6 +16,12 @@ const LOCK: f64 = 1e4;
 fn across_zero(a: State, b: State) -> bool {
     matches!((a, b), (State::Clutch(x), State::Clutch(y)) if x.side != y.side)
 }
+
+/// A clutch damper held at zero deflection ([`ClutchSide::Held`]).
+const HELD: State = State::Clutch(ClutchState {
+    side: ClutchSide::Held,
+    stage: 0,
+});
 
 /// The initial state in reduced coordinates.
 pub(super) struct Initial {
@@ -75,16 +76,8 @@ pub(super) fn quasi_static(
     let mut warning = None;
     let mut angles = vec![0.0; n];
     let mut seen: Vec<Configuration> = Vec::new();
-    // Clutch dampers whose static torque lies in their preload band: held at zero deflection.
-    let mut locked = vec![false; asm.couplings.len()];
     for iteration in 0..=MAX_ITERATIONS {
-        let mut system = LinearSystem::new(asm, &cfg);
-        for ((c, &state), _) in (asm.couplings.iter().zip(&cfg.states))
-            .zip(&locked)
-            .filter(|(_, l)| **l)
-        {
-            lock(c, state, &mut system);
-        }
+        let system = LinearSystem::new(asm, &cfg);
         let modes = modal::solve_system(asm, &system, None)?;
         let rigid = modes.rigid_body_count();
         angles.iter_mut().for_each(|x| *x = 0.0);
@@ -99,18 +92,16 @@ pub(super) fn quasi_static(
         }
         // A mesh in contact stays in contact on the side its force pushes (a static load
         // smaller than k b would otherwise land in the gap and alternate with the open
-        // configuration, which cannot carry it).
+        // configuration, which cannot carry it). A clutch damper held at zero deflection stays held (its static torque lies in the
+        // preload band; the transient leaves the band if the reaction does).
         let states: Vec<State> = asm
             .couplings
             .iter()
             .zip(&cfg.states)
-            .zip(&locked)
-            .map(|((c, &now), &held)| {
+            .map(|(c, &now)| {
                 let d: f64 = c.reduced.iter().map(|&(r, a)| a * angles[r]).sum();
-                if held {
-                    return now;
-                }
                 match (now, &c.law) {
+                    (HELD, _) => HELD,
                     (State::Mesh(m), LawSpec::Backlash { .. }) if m != MeshState::Open => {
                         let p = laws::piece(&c.law, now);
                         let f = p.stiffness * d + p.offset;
@@ -132,14 +123,16 @@ pub(super) fn quasi_static(
             // A clutch going from its drive side to its coast side and back is in its preload
             // band: hold it at zero deflection and solve again.
             let mut newly = false;
-            for ((held, a), b) in locked.iter_mut().zip(&cfg.states).zip(&next.states) {
-                if across_zero(*a, *b) {
-                    *held = true;
+            let mut held = cfg.clone();
+            for (h, b) in held.states.iter_mut().zip(&next.states) {
+                if across_zero(*h, *b) {
+                    *h = HELD;
                     newly = true;
                 }
             }
             if newly && iteration < MAX_ITERATIONS {
                 seen.clear();
+                cfg = held;
                 continue;
             }
         }
@@ -154,40 +147,10 @@ pub(super) fn quasi_static(
         seen.push(cfg);
         cfg = next;
     }
-    // A held clutch starts in the stage of its side of zero.
-    for ((c, state), _) in asm
-        .couplings
-        .iter()
-        .zip(cfg.states.iter_mut())
-        .zip(&locked)
-        .filter(|(_, l)| **l)
-    {
-        let d: f64 = c.reduced.iter().map(|&(r, a)| a * angles[r]).sum();
-        *state = laws::state_at(&c.law, d);
-    }
     Ok(Initial {
         configuration: cfg,
         angles,
         speeds,
         warning,
     })
-}
-
-/// Replaces coupling `c`'s piece (of `state`) in `system` by a stiff spring at zero measure:
-/// [`LOCK`] times its law's stiffest stage, no offset.
-fn lock(c: &Coupling, state: State, system: &mut LinearSystem) {
-    let LawSpec::Clutch(clutch) = &c.law else {
-        return;
-    };
-    let stiffest = clutch
-        .drive
-        .iter()
-        .chain(&clutch.coast)
-        .fold(0.0f64, |m, s| m.max(s.stiffness));
-    let piece = laws::piece(&c.law, state);
-    // The piece's stiffness and offset out (as `LinearSystem::new` put them in), the lock in.
-    laws::outer(c, LOCK * stiffest - piece.stiffness, &mut system.stiffness);
-    for &(i, a) in &c.reduced {
-        system.offset_force[i] += a * piece.offset;
-    }
 }

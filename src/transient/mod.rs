@@ -122,6 +122,20 @@ pub enum TransientError {
         /// Time of the step.
         time: f64,
     },
+    /// A coupling changes its state more often within one internal step than a solution can
+    /// (a chattering contact the integrator cannot resolve).
+    #[error(
+        "element '{element}' changed its state {switches} times within one internal step at \
+         t = {time} s: the solution cannot advance (a chattering contact)"
+    )]
+    Chatter {
+        /// The element of the coupling that switched last.
+        element: String,
+        /// Switches in the step.
+        switches: usize,
+        /// Start of the step, s.
+        time: f64,
+    },
     /// A state buffer is corrupt or belongs to another simulator.
     #[error("simulator state: {0}")]
     State(String),
@@ -162,8 +176,24 @@ impl EnergyBalance {
     }
 }
 
-/// Maximum configuration switches inside one step before the step is accepted as it is.
+/// Most configuration switches inside one step: beyond them the step fails
+/// ([`TransientError::Chatter`]).
 const MAX_SWITCHES_PER_STEP: usize = 64;
+
+/// A clutch damper crossing zero deflection with the torque it must pass inside its preload
+/// band is held there when its excursion into the other side would last less than this many
+/// internal steps: an excursion the steps do not resolve (as a mode whose period is shorter than
+/// ten steps), whose motion (at most `P h² 10² / (8 J_eff)` rad, 4e-5 rad for the example car's
+/// clutch) and kinetic energy (`P² h² 10² / (8 J_eff)`, 1e-4 J) the hold takes out. Shorter
+/// excursions would each cost a switch of configuration and come back at a slightly smaller
+/// rate, many times before the damper comes to rest.
+const HELD_EXCURSION_STEPS: f64 = 10.0;
+
+/// A clutch damper held at zero deflection ([`laws::ClutchSide::Held`]).
+const HELD: State = State::Clutch(laws::ClutchState {
+    side: laws::ClutchSide::Held,
+    stage: 0,
+});
 
 /// A transient simulation of one model. It owns its assembly and the cache of bases; all
 /// workspaces of a step are allocated in [`Simulator::new`] (a basis is built, and allocates,
@@ -567,18 +597,31 @@ impl Simulator {
         let full = dt == self.options.step;
         let mut remaining = dt;
         let mut nominal = full;
-        for _ in 0..=MAX_SWITCHES_PER_STEP {
+        let mut switches = 0;
+        loop {
             self.advance(remaining, nominal)?;
             let Some((coupling, s, next)) = self.first_crossing(remaining) else {
                 self.commit();
                 break;
             };
+            if switches == MAX_SWITCHES_PER_STEP {
+                return Err(TransientError::Chatter {
+                    element: self.assembly.element_names[self.assembly.couplings[coupling].element]
+                        .clone(),
+                    switches,
+                    time: self.time(),
+                });
+            }
+            switches += 1;
             let h1 = s * remaining;
             if h1 > 1e-12 * dt {
                 self.advance(h1, false)?;
                 self.commit();
             }
-            self.switch(coupling, next)?;
+            match self.holding_reaction(coupling, next) {
+                Some(target) => self.hold(coupling, target)?,
+                None => self.switch(coupling, next, None)?,
+            }
             remaining -= h1;
             nominal = false;
             if remaining <= 1e-12 * dt {
@@ -654,7 +697,7 @@ impl Simulator {
             Some(ci) => {
                 let (d, dd) = self.measure(ci);
                 let c = &self.assembly.couplings[ci];
-                laws::force(&c.law, d, dd) * c.output_scale
+                laws::force_in(&c.law, self.configuration().states[ci], d, dd) * c.output_scale
             }
             None => f64::NAN,
         }
@@ -931,7 +974,9 @@ impl Simulator {
             self.arch,
         )?;
         let dt = self.options.step;
-        if b.highest_hz > 0.0 && dt > 0.1 / b.highest_hz {
+        // (A held clutch's spring adds a mode above the others, there only to hold it.)
+        let holds = cfg.states.contains(&HELD);
+        if !holds && b.highest_hz > 0.0 && dt > 0.1 / b.highest_hz {
             let what = match self.options.solver {
                 SolverKind::PseudoModal => "retained",
                 SolverKind::Full => "model's",
@@ -1319,8 +1364,102 @@ impl Simulator {
         guard.cleared = false;
     }
 
-    /// Changes one coupling's state, carrying the state to the new basis.
-    fn switch(&mut self, coupling: usize, next: State) -> Result<(), TransientError> {
+    /// At a crossing of zero deflection by clutch damper `coupling` into `next` (its other
+    /// side), the deflection of its holding spring under the reaction torque that holds it at
+    /// zero, when it stops there: when the reaction
+    /// (the torque the damper must pass for its deflection's acceleration to vanish) lies in
+    /// the preload band and the excursion into the other side, where the preload pushes it
+    /// back (at `|gamma_dot| / (J_eff^-1 |margin|)` each way), would be back within
+    /// [`HELD_EXCURSION_STEPS`] internal steps. Otherwise `None`: the damper crosses.
+    fn holding_reaction(&self, coupling: usize, next: State) -> Option<f64> {
+        let b = &self.bases[self.current];
+        let (State::Clutch(from), State::Clutch(to)) = (b.config.states[coupling], next) else {
+            return None;
+        };
+        let sides = (from.side, to.side);
+        let across = matches!(
+            sides,
+            (laws::ClutchSide::Drive, laws::ClutchSide::Coast)
+                | (laws::ClutchSide::Coast, laws::ClutchSide::Drive)
+        );
+        let law = &self.assembly.couplings[coupling].law;
+        let LawSpec::Clutch(clutch) = law else {
+            return None;
+        };
+        if !across || from.stage != 0 || to.stage != 0 {
+            return None;
+        }
+        let d = b.dim;
+        let col = &b.measure[coupling * d..(coupling + 1) * d];
+        let (gamma, rate) = self.measure(coupling);
+        // v^T M^-1 v in the solver's coordinates (the inverse of the damper's effective
+        // inertia; in modal coordinates, of the retained modes).
+        let flexibility = match self.options.solver {
+            SolverKind::PseudoModal => dot(col, col),
+            SolverKind::Full => b.measure_norm[coupling],
+        };
+        let friction = self
+            .sources
+            .iter()
+            .position(|(s, _)| *s == SmoothSource::Coupling(coupling))
+            .map_or(0.0, |j| self.g[j]);
+        let piece = laws::piece(law, b.config.states[coupling]);
+        let torque = piece.stiffness * gamma + piece.offset + piece.damping * rate + friction;
+        // gamma'' = v^T M^-1 (f - v T): zero under the torque T = reaction.
+        let reaction = torque + dot(col, &self.a[..d]) / flexibility;
+        let (low, high) = laws::clutch_damper::preload_band(clutch);
+        if !(low < reaction && reaction < high) {
+            return None;
+        }
+        let margin = match to.side {
+            laws::ClutchSide::Coast => reaction - low,
+            _ => high - reaction,
+        };
+        let excursion = 2.0 * rate.abs() / (flexibility * margin);
+        (excursion < HELD_EXCURSION_STEPS * self.options.step)
+            .then(|| reaction / laws::clutch_damper::held_stiffness(clutch))
+    }
+
+    /// Holds clutch damper `coupling` at zero deflection, its holding spring deflected by
+    /// `target` ([`Simulator::holding_reaction`]): its deflection rate is taken out (it
+    /// sticks: an M-orthogonal, momentum-keeping change of the velocities, whose kinetic energy
+    /// goes to the hysteresis account), its deflection set to `target`, and the held
+    /// configuration entered.
+    fn hold(&mut self, coupling: usize, target: f64) -> Result<(), TransientError> {
+        let (gamma, rate) = self.measure(coupling);
+        let b = &self.bases[self.current];
+        let d = b.dim;
+        let col = &b.measure[coupling * d..(coupling + 1) * d];
+        // u = M^-1 v in the solver's coordinates.
+        let u = &mut self.ws.y[..d];
+        match &b.mass_inv {
+            Some(minv) => matvec(minv, d, d, col, u),
+            None => u.copy_from_slice(col),
+        }
+        let flexibility = dot(col, u);
+        for (v, ui) in self.v[..d].iter_mut().zip(u.iter()) {
+            *v -= ui * rate / flexibility;
+        }
+        if self.options.solver == SolverKind::Full {
+            // (A pseudo-modal held basis gives the deflection by its residual flexibility.)
+            for (q, ui) in self.q[..d].iter_mut().zip(u.iter()) {
+                *q += ui * (target - gamma) / flexibility;
+            }
+        }
+        if self.track_energy {
+            self.energy.hysteresis += 0.5 * rate * rate / flexibility;
+        }
+        self.switch(coupling, HELD, Some((target, 0.0)))
+    }
+
+    /// Changes one coupling's state, carrying the state to the new basis; the coupling's
+    /// measure and rate are kept there (as far as the basis allows), or set to `target`.
+    fn switch(
+        &mut self,
+        coupling: usize,
+        next: State,
+        target: Option<(f64, f64)>,
+    ) -> Result<(), TransientError> {
         self.switches += 1;
         let n = self.assembly.reduced_dim;
         let mut key = std::mem::replace(&mut self.key, Configuration { states: Vec::new() });
@@ -1338,7 +1477,7 @@ impl Simulator {
                 let mut xd1 = std::mem::take(&mut self.ws.xd_projected);
                 self.to_full(&self.q, &mut x, true);
                 self.to_full(&self.v, &mut xd, false);
-                let (before, rate_before) = self.measure(coupling);
+                let (before, rate_before) = target.unwrap_or_else(|| self.measure(coupling));
                 self.enter(&key)?;
                 self.set_full_state(&x[..n], &xd[..n]);
                 // Energy the plain M-orthogonal projection leaves out (in the linear pieces of
@@ -1476,6 +1615,7 @@ fn state_fits(law: &LawSpec, state: State) -> bool {
         (LawSpec::Clutch(c), State::Clutch(s)) => match s.side {
             laws::ClutchSide::Drive => s.stage < c.drive.len(),
             laws::ClutchSide::Coast => s.stage < c.coast.len(),
+            laws::ClutchSide::Held => s.stage == 0,
         },
         (LawSpec::Linear { .. } | LawSpec::Drag { .. }, State::Fixed) => true,
         _ => false,

@@ -169,6 +169,7 @@ pub fn run(
                 State::Clutch(s) => match s.side {
                     ClutchSide::Drive => (s.stage + 1) as f64,
                     ClutchSide::Coast => -((s.stage + 1) as f64),
+                    ClutchSide::Held => 0.0,
                 },
                 _ => f64::NAN,
             });

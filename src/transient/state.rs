@@ -58,6 +58,10 @@ fn state_tag(s: State) -> (u8, u8) {
         State::Mesh(MeshState::Drive) => (3, 0),
         State::Mesh(MeshState::Open) => (4, 0),
         State::Mesh(MeshState::Coast) => (5, 0),
+        State::Clutch(ClutchState {
+            side: ClutchSide::Held,
+            ..
+        }) => (6, 0),
     }
 }
 
@@ -76,6 +80,10 @@ fn tag_state(tag: u8, stage: u8) -> Option<State> {
         3 => State::Mesh(MeshState::Drive),
         4 => State::Mesh(MeshState::Open),
         5 => State::Mesh(MeshState::Coast),
+        6 => State::Clutch(ClutchState {
+            side: ClutchSide::Held,
+            stage: 0,
+        }),
         _ => return None,
     })
 }
