@@ -255,24 +255,33 @@ fn bad_scenarios_name_the_file_and_the_field() {
 fn an_engine_torque_inside_the_clutch_preload_band_starts_settled() {
     // compact_fwd_car's clutch: preloads P_d = 4 and P_r = 3 N·m, idle stages of 18 N·m/rad
     // with a hysteresis of 2 N·m up to 0.0524 rad (drive) and 0.0349 rad (coast). A static
-    // clutch torque between -P_r and P_d holds the clutch at zero deflection. The static
-    // iteration used to alternate between the clutch's drive and coast sides there and start
-    // from the last one: -1131 N·m through the clutch at 0 N·m (the coast stop pins), -26 N·m
-    // at 2 N·m, and a 40 % speed swing of the gearbox in the first millisecond.
+    // clutch torque between -P_r and P_d holds the clutch at zero deflection (a static
+    // iteration that alternates between its drive and coast sides and starts from the last one
+    // would put -1131 N·m through the clutch at 0 N·m, the coast stop pins).
     let model = Model::from_path(&example("compact_fwd_car.toml")).unwrap();
     let clutch = model.element_index("clutch").unwrap();
     // Inside the idle stages: at most the preload, the hysteresis and the idle spring at the
     // end of the longer idle stage.
     let bound = 4.0 + 2.0 + 18.0 * 0.0524;
-    for torque in [0.0, 2.0, -2.9] {
+    // At rest (0 rpm) every mesh is unloaded too, at its flank: the static iteration used to
+    // alternate their flanks on the rounding's sign and start from the coast stop pins.
+    for (rpm, torque) in [(2000.0, 0.0), (2000.0, 2.0), (2000.0, -2.9), (0.0, 0.0)] {
         let mut sim = Simulator::new(&model, transient::SolverOptions::default()).unwrap();
-        sim.initialize(2000.0, torque).unwrap();
+        sim.initialize(rpm, torque).unwrap();
+        let start = sim.configuration().describe(sim.assembly());
+        assert!(
+            start.starts_with("clutch=held,"),
+            "{rpm} rpm, {torque} N·m: {start}"
+        );
         let unsettled: Vec<_> = sim
             .warnings()
             .iter()
             .filter(|w| w.contains("did not settle"))
             .collect();
-        assert!(unsettled.is_empty(), "{torque} N·m: {unsettled:?}");
+        assert!(
+            unsettled.is_empty(),
+            "{rpm} rpm, {torque} N·m: {unsettled:?}"
+        );
         let mut worst = sim.element_output(clutch).abs();
         for _ in 0..500 {
             sim.step(torque).unwrap();
@@ -280,7 +289,7 @@ fn an_engine_torque_inside_the_clutch_preload_band_starts_settled() {
         }
         assert!(
             worst <= bound,
-            "{torque} N·m: clutch torque up to {worst} N·m"
+            "{rpm} rpm, {torque} N·m: clutch torque up to {worst} N·m"
         );
     }
 }

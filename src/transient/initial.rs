@@ -17,6 +17,10 @@ fn across_zero(a: State, b: State) -> bool {
     matches!((a, b), (State::Clutch(x), State::Clutch(y)) if x.side != y.side)
 }
 
+/// The force below which a mesh in contact counts as unloaded in the static solve, relative to
+/// the force of a deflection of half its gap.
+const UNLOADED: f64 = 1e-9;
+
 /// A clutch damper held at zero deflection ([`ClutchSide::Held`]).
 const HELD: State = State::Clutch(ClutchState {
     side: ClutchSide::Held,
@@ -102,12 +106,18 @@ pub(super) fn quasi_static(
                 let d: f64 = c.reduced.iter().map(|&(r, a)| a * angles[r]).sum();
                 match (now, &c.law) {
                     (HELD, _) => HELD,
-                    (State::Mesh(m), LawSpec::Backlash { .. }) if m != MeshState::Open => {
+                    (State::Mesh(m), LawSpec::Backlash { half_gap, .. })
+                        if m != MeshState::Open =>
+                    {
                         let p = laws::piece(&c.law, now);
                         let f = p.stiffness * d + p.offset;
+                        // An unloaded mesh (its force the rounding of the solution's, far
+                        // below that of a deflection of the gap) stays on its flank: at rest
+                        // every mesh is, and noise-signed forces would alternate the flanks.
+                        let unloaded = UNLOADED * p.stiffness * half_gap;
                         State::Mesh(match (m, f) {
-                            (MeshState::Drive, f) if f < 0.0 => MeshState::Coast,
-                            (MeshState::Coast, f) if f > 0.0 => MeshState::Drive,
+                            (MeshState::Drive, f) if f < -unloaded => MeshState::Coast,
+                            (MeshState::Coast, f) if f > unloaded => MeshState::Drive,
                             (m, _) => m,
                         })
                     }
@@ -119,13 +129,17 @@ pub(super) fn quasi_static(
         if next == cfg {
             break;
         }
-        if seen.contains(&next) {
-            // A clutch going from its drive side to its coast side and back is in its preload
-            // band: hold it at zero deflection and solve again.
+        if let Some(first) = seen.iter().position(|c| *c == next) {
+            // A clutch that goes from its drive side to its coast side and back within the
+            // cycle is in its preload band: hold it at zero deflection and solve again.
+            let cycle = &seen[first..];
             let mut newly = false;
             let mut held = cfg.clone();
-            for (h, b) in held.states.iter_mut().zip(&next.states) {
-                if across_zero(*h, *b) {
+            for (i, h) in held.states.iter_mut().enumerate() {
+                if cycle
+                    .iter()
+                    .any(|c| across_zero(c.states[i], cfg.states[i]))
+                {
                     *h = HELD;
                     newly = true;
                 }

@@ -238,6 +238,8 @@ pub struct Simulator {
     /// The widest instruction set of this processor (detected once, in [`Simulator::new`]).
     arch: pulp::Arch,
     guard: CrossingGuard,
+    /// The most switches one step may take ([`MAX_SWITCHES_PER_STEP`]; lowered by tests).
+    max_switches: usize,
     /// How many trial steps had their switching measures evaluated (the others were cleared
     /// by the crossing guard).
     measured_ends: u64,
@@ -481,6 +483,7 @@ impl Simulator {
             predicting: false,
             arch: pulp::Arch::new(),
             guard,
+            max_switches: MAX_SWITCHES_PER_STEP,
             measured_ends: 0,
         })
     }
@@ -604,7 +607,7 @@ impl Simulator {
                 self.commit();
                 break;
             };
-            if switches == MAX_SWITCHES_PER_STEP {
+            if switches == self.max_switches {
                 return Err(TransientError::Chatter {
                     element: self.assembly.element_names[self.assembly.couplings[coupling].element]
                         .clone(),
@@ -1695,7 +1698,7 @@ fn crossing(f0: f64, r0: f64, f1: f64, r1: f64) -> f64 {
 
 #[cfg(test)]
 mod tests {
-    use super::{Simulator, SolverOptions};
+    use super::{Simulator, SolverOptions, TransientError};
     use crate::model::Model;
 
     /// The rattling load of these tests, N·m at time `t`: 60 N·m with a 5 Hz swing of ±20 N·m
@@ -1718,6 +1721,36 @@ mod tests {
     /// The two operators are computed differently (factored for a shortened step), so the
     /// runs agree to rounding: 1e-13 relative until the gears rattle, then the impacts amplify
     /// it (measured: 1.3e-12 at 0.22 s after 19 switches, 1.4e-9 at 0.25 s, 2e-6 at 0.28 s).
+    #[test]
+    fn a_step_past_its_switch_bound_fails_naming_the_element_and_the_time() {
+        // The rattle of 0.3 s takes steps of several switches; with the bound lowered to 2 the
+        // first of them fails instead of being accepted half done.
+        let mut s = Simulator::new(&Model::default_model(), SolverOptions::default()).unwrap();
+        s.max_switches = 2;
+        s.initialize(2000.0, rattling_torque(0.0)).unwrap();
+        let error = (0..3000)
+            .find_map(|k| s.step(rattling_torque(k as f64 * 1e-4)).err())
+            .expect("a step of more than two switches");
+        let TransientError::Chatter {
+            element,
+            switches,
+            time,
+        } = &error
+        else {
+            panic!("{error}");
+        };
+        assert_eq!(*switches, 2);
+        assert!(s.assembly().element_names.contains(element), "{element}");
+        assert_eq!(*time, s.time());
+        let message = error.to_string();
+        assert!(
+            message.starts_with(&format!(
+                "element '{element}' changed its state 2 times within one internal step at t = {time} s"
+            )),
+            "{message}"
+        );
+    }
+
     #[test]
     fn halved_steps_equal_the_run_of_the_half_step() {
         let model = Model::default_model();
