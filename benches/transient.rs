@@ -13,6 +13,12 @@
 //! crossing-step operators ~250 on average. The damping `Phi^T C Phi` of the element dampers is
 //! full, so the step is not a per-mode recurrence; ~1 100 floating-point operations a step in
 //! baseline x86-64 (SSE2, no FMA) code put 100 ns a step out of reach.
+//!
+//! `transient_1s_near_standstill`: 1 s (10 000 steps, pseudo-modal, 20 modes) of the compact
+//! car driving steadily (2000 rpm, 60 N·m), at rest (0 rpm, 0 N·m: the clutch held, every mesh
+//! unloaded at its flank) and creeping to rest (30 rpm, 0 N·m: the smoothed drags and rolling
+//! resistance near zero speed), each after a first second that builds its bases; target: near
+//! standstill at most 2x the driving run.
 
 use criterion::{BatchSize, Criterion, criterion_group, criterion_main};
 use driveline::model::Model;
@@ -66,6 +72,37 @@ fn bench(c: &mut Criterion) {
             b.iter_batched(
                 || prepared(&model, &scenario, &options),
                 |sim| black_box(steps(sim, &scenario)),
+                BatchSize::PerIteration,
+            )
+        });
+    }
+    group.finish();
+
+    let car = Model::from_path(&dir.join("compact_fwd_car.toml")).unwrap();
+    let mut group = c.benchmark_group("transient_1s_near_standstill");
+    group.sample_size(10);
+    for (name, rpm, torque) in [
+        ("driving_2000_rpm_60_nm", 2000.0, 60.0),
+        ("at_rest", 0.0, 0.0),
+        ("creeping_from_30_rpm", 30.0, 0.0),
+    ] {
+        let settled = || {
+            let mut sim = Simulator::new(&car, SolverOptions::default()).unwrap();
+            sim.initialize(rpm, torque).unwrap();
+            for _ in 0..10_000 {
+                sim.step(torque).unwrap();
+            }
+            sim
+        };
+        group.bench_function(name, |b| {
+            b.iter_batched(
+                settled,
+                |mut sim| {
+                    for _ in 0..10_000 {
+                        sim.step(torque).unwrap();
+                    }
+                    black_box(sim.speed(0))
+                },
                 BatchSize::PerIteration,
             )
         });
