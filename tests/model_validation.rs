@@ -312,13 +312,7 @@ fn the_size_of_a_model_is_bounded_before_anything_is_built() {
     assert!(start.elapsed().as_secs_f64() < 1.0, "{:?}", start.elapsed());
     // The transient refuses a model too large for its dense work space, naming the shaft.
     let m = model(&shaft("9000"));
-    let e = driveline::assembly::Assembly::new(&m)
-        .unwrap()
-        .check_size(
-            &m,
-            "a transient simulation",
-            driveline::transient::run::MAX_TRANSIENT_COORDINATES,
-        )
+    let e = driveline::transient::Simulator::new(&m, Default::default())
         .unwrap_err()
         .to_string();
     for part in [

@@ -14,7 +14,6 @@
 
 use super::variables::{Binding, Causality, Param, VarType, VariableTable, apply_parameters};
 use crate::model::Model;
-use crate::transient::run::MAX_TRANSIENT_COORDINATES;
 use crate::transient::scenario::{MAX_STEP, MIN_STEP};
 use crate::transient::{Simulator, SimulatorState, SolverOptions, TransientError};
 
@@ -477,11 +476,6 @@ impl Slave {
                     source: Box::new(source),
                 }
             })?;
-            crate::assembly::Assembly::new(&model)
-                .and_then(|a| {
-                    a.check_size(&model, "a transient simulation", MAX_TRANSIENT_COORDINATES)
-                })
-                .map_err(TransientError::from)?;
             let mut sim = Simulator::new(&model, self.options())?;
             sim.initialize(self.param_value(&Param::InitialRpm), self.values[1])?;
             self.engine = Some(sim);

@@ -176,6 +176,11 @@ impl EnergyBalance {
     }
 }
 
+/// Largest number of reduced coordinates of a transient simulation: its work space holds dense
+/// n × n matrices (measured on a shaft chain of 2 001 coordinates: 103 MB pseudo-modal, 447 MB
+/// with the full solver, so about 1.6 GB and 7.2 GB at the bound).
+pub const MAX_TRANSIENT_COORDINATES: usize = 8_000;
+
 /// Most configuration switches inside one step: beyond them the step fails
 /// ([`TransientError::Chatter`]).
 const MAX_SWITCHES_PER_STEP: usize = 64;
@@ -382,6 +387,7 @@ impl Simulator {
             });
         }
         let assembly = Assembly::new(model)?;
+        assembly.check_size(model, "a transient simulation", MAX_TRANSIENT_COORDINATES)?;
         let n = assembly.reduced_dim;
         let mut sources = Vec::new();
         for (ci, c) in assembly.couplings.iter().enumerate() {

@@ -4,16 +4,11 @@
 
 use super::scenario::{ModalDamping, Scenario, SummaryKind};
 use super::{Simulator, SolverOptions, TransientError};
-use crate::assembly::{Assembly, LawSpec};
+use crate::assembly::LawSpec;
 use crate::laws::{self, ClutchSide, MeshState, State};
 use crate::modal::{self, RIGID_BODY_HZ};
 use crate::model::{Model, NodeKind};
 use serde_json::{Map, Value, json};
-
-/// Largest number of reduced coordinates of a transient simulation: its work space holds dense
-/// n × n matrices (measured on a shaft chain of 2 001 coordinates: 103 MB pseudo-modal, 447 MB
-/// with the full solver, so about 1.6 GB and 7.2 GB at the bound).
-pub const MAX_TRANSIENT_COORDINATES: usize = 8_000;
 
 /// Why a scenario run stopped.
 #[derive(Debug, thiserror::Error)]
@@ -38,12 +33,6 @@ pub enum RunError {
         /// The engine torque of the failed step, N·m.
         torque: f64,
     },
-}
-
-impl From<crate::assembly::AssemblyError> for RunError {
-    fn from(e: crate::assembly::AssemblyError) -> RunError {
-        RunError::Engine(e.into())
-    }
 }
 
 /// Recorded channels, one row per output interval (t = 0 included).
@@ -92,7 +81,7 @@ pub struct RunOutput {
 
 /// Runs `scenario` on `model` (with the scenario's excitation node already applied, see
 /// [`Scenario::apply_to`]); `progress` receives the fraction done every 5 %. A model of more
-/// than [`MAX_TRANSIENT_COORDINATES`] is refused before anything is allocated, and the run
+/// than [`super::MAX_TRANSIENT_COORDINATES`] is refused before anything is allocated, and the run
 /// stops at the first step whose state is not finite.
 pub fn run(
     model: &Model,
@@ -100,7 +89,6 @@ pub fn run(
     options: SolverOptions,
     progress: &mut dyn FnMut(f64),
 ) -> Result<RunOutput, RunError> {
-    Assembly::new(model)?.check_size(model, "a transient simulation", MAX_TRANSIENT_COORDINATES)?;
     let mut sim = Simulator::new(model, options.clone())?;
     if let ModalDamping::PerMode(list) = &scenario.modal_damping {
         sim.set_mode_damping(list)?;
