@@ -203,6 +203,48 @@ fn coast_down(model: &Model, r: &Run, from: f64, to: f64) -> f64 {
     v
 }
 
+/// The run ends with the clutch held, its crank angle the integral of its speed, its energy
+/// balanced (the engine's work and the initial kinetic energy against what is stored and
+/// dissipated; the switches' projections lose a little, the held clutch's impact is booked as
+/// hysteresis), and the vehicle's speed from `from` to 10 s that of [`coast_down`] within
+/// `tolerance` of a drop of at least `least_drop` m/s.
+fn assert_coasts_held(
+    model: &Model,
+    r: &Run,
+    label: &str,
+    from: f64,
+    least_drop: f64,
+    tolerance: f64,
+) {
+    assert!(
+        r.configuration.contains("clutch=held"),
+        "{label}: {}",
+        r.configuration
+    );
+    assert_angle_is_the_integral_of_the_speed(r, label);
+    assert!(
+        r.energy_residual.abs() < 1e-5,
+        "{label}: {}",
+        r.energy_residual
+    );
+    let start = r.vehicle_velocity[at(r, from)];
+    let predicted = coast_down(model, r, from, 10.0);
+    let simulated = r.vehicle_velocity[at(r, 10.0)];
+    let drop = start - predicted;
+    eprintln!(
+        "{label}: vehicle {start:.6} m/s at {from} s, {simulated:.6} at 10 s, coasting model \
+         {predicted:.6}"
+    );
+    assert!(
+        drop > least_drop,
+        "{label}: the vehicle slows down by {drop} m/s"
+    );
+    assert!(
+        (simulated - predicted).abs() < tolerance * drop,
+        "{label}: {simulated} vs {predicted} m/s"
+    );
+}
+
 /// Switches in `(from, to]`, of every coupling and of the clutch.
 fn switches_between(r: &Run, from: f64, to: f64) -> (u64, u64) {
     let (i, j) = (at(r, from), at(r, to));
@@ -237,32 +279,9 @@ fn the_back_out_to_zero_torque_coasts_with_the_clutch_held() {
         // benchmark; every step advances.)
         assert!(after < 10_000, "{label}: {after} switches after the drop");
         assert!(late < 10, "{label}: {late} switches after 5 s");
-        assert!(
-            r.configuration.contains("clutch=held"),
-            "{label}: {}",
-            r.configuration
-        );
-        assert_angle_is_the_integral_of_the_speed(r, label);
-        // Energy: the engine's work and the initial kinetic energy against what is stored
-        // and dissipated (the switches' projections lose a little; the held clutch's impact
-        // is booked as hysteresis).
-        assert!(
-            r.energy_residual.abs() < 1e-5,
-            "{label}: {}",
-            r.energy_residual
-        );
-        let predicted = coast_down(&model, r, 4.0, 10.0);
-        let simulated = r.vehicle_velocity[at(r, 10.0)];
-        let drop = r.vehicle_velocity[at(r, 4.0)] - predicted;
-        eprintln!(
-            "{label}: vehicle {:.6} m/s at 4 s, {simulated:.6} at 10 s, coasting model {predicted:.6}",
-            r.vehicle_velocity[at(r, 4.0)]
-        );
-        assert!(drop > 0.5, "{label}: the vehicle slows down by {drop} m/s");
-        assert!(
-            (simulated - predicted).abs() < 1e-3 * drop,
-            "{label}: {simulated} vs {predicted} m/s"
-        );
+        // The coast from 4 s, the surge decayed: within 1e-3 of the speed lost (measured
+        // 3e-4).
+        assert_coasts_held(&model, r, label, 4.0, 0.5, 1e-3);
     }
     // Pseudo-modal (20 modes) against the full solver over the coast.
     let (a, b) = (&runs[0], &runs[1]);
@@ -297,28 +316,9 @@ fn an_idle_around_zero_torque_holds_the_clutch() {
         assert_eq!(clutch, 0, "{label}: the clutch changed {clutch} times");
         assert!(total < 100, "{label}: {total} switches");
         assert!(late < 5, "{label}: {late} switches after 1 s");
-        assert!(
-            r.configuration.contains("clutch=held"),
-            "{label}: {}",
-            r.configuration
-        );
-        assert_angle_is_the_integral_of_the_speed(r, label);
-        assert!(
-            r.energy_residual.abs() < 1e-5,
-            "{label}: {}",
-            r.energy_residual
-        );
         // The torque's mean is zero: the vehicle coasts as the one-degree-of-freedom model
         // (the torque's work over whole periods is the oscillation's, not a drive).
-        let predicted = coast_down(&model, r, 1.0, 10.0);
-        let simulated = r.vehicle_velocity[at(r, 10.0)];
-        let drop = r.vehicle_velocity[at(r, 1.0)] - predicted;
-        eprintln!("{label}: vehicle at 10 s {simulated:.6} m/s, coasting model {predicted:.6}");
-        assert!(drop > 0.3, "{label}: the vehicle slows down by {drop} m/s");
-        assert!(
-            (simulated - predicted).abs() < 1e-2 * drop,
-            "{label}: {simulated} vs {predicted} m/s"
-        );
+        assert_coasts_held(&model, r, label, 1.0, 0.3, 1e-2);
     }
     let (a, b) = (&runs[0], &runs[1]);
     let (i, j) = (at(a, 10.0), at(b, 10.0));
