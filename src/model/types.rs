@@ -488,8 +488,9 @@ fn item<T: serde::de::DeserializeOwned>(
     })
 }
 
-/// Deserialises a table; the error message names the key at fault. Serde names unknown and
-/// missing fields itself but not the field of a wrong type or value: that key is found by
+/// Deserialises a table; the error message names the key at fault (`field 'k': ...` for a
+/// missing field too). Serde names unknown fields itself but not the field of a wrong type or
+/// value: that key is found by
 /// deserialising each key on its own with the `tags` (keys that select the type, such as an
 /// element's `type`).
 fn deserialize<T: serde::de::DeserializeOwned>(
@@ -501,7 +502,13 @@ fn deserialize<T: serde::de::DeserializeOwned>(
         Ok(value) => return Ok(value),
         Err(e) => e.message().trim().to_string(),
     };
-    let named = ["missing field", "unknown field", "unknown variant"];
+    if let Some(field) = error
+        .strip_prefix("missing field `")
+        .and_then(|rest| rest.strip_suffix('`'))
+    {
+        return Err(format!("field '{field}': missing (required)"));
+    }
+    let named = ["unknown field", "unknown variant"];
     if named.iter().any(|n| error.starts_with(n)) {
         return Err(error);
     }
