@@ -194,6 +194,11 @@ const MAX_SWITCHES_PER_STEP: usize = 64;
 /// rate, many times before the damper comes to rest.
 const HELD_EXCURSION_STEPS: f64 = 10.0;
 
+/// How far inside its flank a resting mesh is placed, relative to half its gap
+/// ([`Simulator::resting_contact`]): a contact force of 1e-6 k b/2, beyond the rounding of the
+/// measure.
+const RESTING_MARGIN: f64 = 1e-6;
+
 /// A clutch damper held at zero deflection ([`laws::ClutchSide::Held`]).
 const HELD: State = State::Clutch(laws::ClutchState {
     side: laws::ClutchSide::Held,
@@ -627,9 +632,17 @@ impl Simulator {
                 self.advance(h1, false)?;
                 self.commit();
             }
-            match self.holding_reaction(coupling, next) {
-                Some(target) => self.hold(coupling, target)?,
-                None => self.switch(coupling, next, None)?,
+            if let Some(target) = self.holding_reaction(coupling, next, dt) {
+                self.hold(coupling, target)?;
+            } else if let Some(flank) = self.resting_contact(coupling, next, dt) {
+                let loss = self.stop_measure(coupling, Some(flank));
+                if self.track_energy {
+                    self.energy.viscous += loss;
+                }
+                self.guard.valid = false;
+                self.recompute_acceleration();
+            } else {
+                self.switch(coupling, next, None)?;
             }
             remaining -= h1;
             nominal = false;
@@ -1379,8 +1392,9 @@ impl Simulator {
     /// (the torque the damper must pass for its deflection's acceleration to vanish) lies in
     /// the preload band and the excursion into the other side, where the preload pushes it
     /// back (at `|gamma_dot| / (J_eff^-1 |margin|)` each way), would be back within
-    /// [`HELD_EXCURSION_STEPS`] internal steps. Otherwise `None`: the damper crosses.
-    fn holding_reaction(&self, coupling: usize, next: State) -> Option<f64> {
+    /// [`HELD_EXCURSION_STEPS`] steps of the length `dt` being taken. Otherwise `None`: the
+    /// damper crosses.
+    fn holding_reaction(&self, coupling: usize, next: State, dt: f64) -> Option<f64> {
         let b = &self.bases[self.current];
         let (State::Clutch(from), State::Clutch(to)) = (b.config.states[coupling], next) else {
             return None;
@@ -1425,7 +1439,7 @@ impl Simulator {
             _ => high - reaction,
         };
         let excursion = 2.0 * rate.abs() / (flexibility * margin);
-        (excursion < HELD_EXCURSION_STEPS * self.options.step)
+        (excursion < HELD_EXCURSION_STEPS * dt)
             .then(|| reaction / laws::clutch_damper::held_stiffness(clutch))
     }
 
@@ -1435,7 +1449,21 @@ impl Simulator {
     /// goes to the hysteresis account), its deflection set to `target`, and the held
     /// configuration entered.
     fn hold(&mut self, coupling: usize, target: f64) -> Result<(), TransientError> {
-        let (gamma, rate) = self.measure(coupling);
+        // (A pseudo-modal held basis gives the deflection by its residual flexibility.)
+        let position = (self.options.solver == SolverKind::Full).then_some(target);
+        let loss = self.stop_measure(coupling, position);
+        if self.track_energy {
+            self.energy.hysteresis += loss;
+        }
+        self.switch(coupling, HELD, Some((target, 0.0)))
+    }
+
+    /// Takes coupling `coupling`'s measure rate out of the velocities by the M-orthogonal,
+    /// momentum-keeping change (a plastic impact of that measure's motion) and, with
+    /// `position`, sets the measure there by the same direction; returns the kinetic energy
+    /// taken out.
+    fn stop_measure(&mut self, coupling: usize, position: Option<f64>) -> f64 {
+        let (value, rate) = self.measure(coupling);
         let b = &self.bases[self.current];
         let d = b.dim;
         let col = &b.measure[coupling * d..(coupling + 1) * d];
@@ -1449,16 +1477,49 @@ impl Simulator {
         for (v, ui) in self.v[..d].iter_mut().zip(u.iter()) {
             *v -= ui * rate / flexibility;
         }
-        if self.options.solver == SolverKind::Full {
-            // (A pseudo-modal held basis gives the deflection by its residual flexibility.)
+        if let Some(target) = position {
             for (q, ui) in self.q[..d].iter_mut().zip(u.iter()) {
-                *q += ui * (target - gamma) / flexibility;
+                *q += ui * (target - value) / flexibility;
             }
         }
-        if self.track_energy {
-            self.energy.hysteresis += 0.5 * rate * rate / flexibility;
+        0.5 * rate * rate / flexibility
+    }
+
+    /// At a backlash mesh's crossing from contact into its gap, the measure (just inside its
+    /// flank) at which it stays in contact instead: when the flight it starts would be over
+    /// within the step of length `dt` being taken (`2 |delta_dot| / |delta''|` under the gap's acceleration
+    /// `delta'' = v^T M^-1 (f - v F) + (v^T M^-1 v) F`, pushing it back). A gear resting on a
+    /// flank under a small steady torque bounces so, each flight shorter by the contact's
+    /// restitution, without end (dozens of crossings in one step): the step does not resolve
+    /// such flights, and the gear rests.
+    fn resting_contact(&self, coupling: usize, next: State, dt: f64) -> Option<f64> {
+        let b = &self.bases[self.current];
+        let now = b.config.states[coupling];
+        let (State::Mesh(side), State::Mesh(laws::MeshState::Open)) = (now, next) else {
+            return None;
+        };
+        let law = &self.assembly.couplings[coupling].law;
+        let d = b.dim;
+        let col = &b.measure[coupling * d..(coupling + 1) * d];
+        let (delta, rate) = self.measure(coupling);
+        let flexibility = match self.options.solver {
+            SolverKind::PseudoModal => dot(col, col),
+            SolverKind::Full => b.measure_norm[coupling],
+        };
+        let piece = laws::piece(law, now);
+        let force = piece.stiffness * delta + piece.offset + piece.damping * rate;
+        let open = dot(col, &self.a[..d]) + flexibility * force;
+        if !(open * rate < 0.0) {
+            return None;
         }
-        self.switch(coupling, HELD, Some((target, 0.0)))
+        let flight = 2.0 * rate.abs() / open.abs();
+        let (low, high) = b.bounds[coupling];
+        // Just inside the flank (the crossing's partial step ends just past it).
+        let inside = match side {
+            laws::MeshState::Coast => high - RESTING_MARGIN * high.abs(),
+            _ => low + RESTING_MARGIN * low.abs(),
+        };
+        (flight < dt).then_some(inside)
     }
 
     /// Changes one coupling's state, carrying the state to the new basis; the coupling's
