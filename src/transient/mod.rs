@@ -1509,7 +1509,8 @@ impl Simulator {
         let piece = laws::piece(law, now);
         let force = piece.stiffness * delta + piece.offset + piece.damping * rate;
         let open = dot(col, &self.a[..d]) + flexibility * force;
-        if !(open * rate < 0.0) {
+        let pushed_back = open * rate < 0.0;
+        if !pushed_back {
             return None;
         }
         let flight = 2.0 * rate.abs() / open.abs();
