@@ -194,6 +194,19 @@ const MAX_SWITCHES_PER_STEP: usize = 64;
 /// rate, many times before the damper comes to rest.
 const HELD_EXCURSION_STEPS: f64 = 10.0;
 
+/// A coupling's measure in motion ([`Simulator::measure_motion`]).
+struct MeasureMotion {
+    /// The measure's rate.
+    rate: f64,
+    /// Its acceleration.
+    acceleration: f64,
+    /// `v^T M^-1 v` in the solver's coordinates (the inverse of the effective inertia of the
+    /// measure's motion; in modal coordinates, of the retained modes).
+    flexibility: f64,
+    /// The force of the coupling's linear piece (no smooth force) in its current state.
+    force: f64,
+}
+
 /// How far inside its flank a resting mesh is placed, relative to half its gap
 /// ([`Simulator::resting_contact`]): a contact force of 1e-6 k b/2, beyond the rounding of the
 /// measure.
@@ -1412,24 +1425,14 @@ impl Simulator {
         if !across || from.stage != 0 || to.stage != 0 {
             return None;
         }
-        let d = b.dim;
-        let col = &b.measure[coupling * d..(coupling + 1) * d];
-        let (gamma, rate) = self.measure(coupling);
-        // v^T M^-1 v in the solver's coordinates (the inverse of the damper's effective
-        // inertia; in modal coordinates, of the retained modes).
-        let flexibility = match self.options.solver {
-            SolverKind::PseudoModal => dot(col, col),
-            SolverKind::Full => b.measure_norm[coupling],
-        };
+        let m = self.measure_motion(coupling);
         let friction = self
             .sources
             .iter()
             .position(|(s, _)| *s == SmoothSource::Coupling(coupling))
             .map_or(0.0, |j| self.g[j]);
-        let piece = laws::piece(law, b.config.states[coupling]);
-        let torque = piece.stiffness * gamma + piece.offset + piece.damping * rate + friction;
         // gamma'' = v^T M^-1 (f - v T): zero under the torque T = reaction.
-        let reaction = torque + dot(col, &self.a[..d]) / flexibility;
+        let reaction = m.force + friction + m.acceleration / m.flexibility;
         let (low, high) = laws::clutch_damper::preload_band(clutch);
         if !(low < reaction && reaction < high) {
             return None;
@@ -1438,9 +1441,31 @@ impl Simulator {
             laws::ClutchSide::Coast => reaction - low,
             _ => high - reaction,
         };
-        let excursion = 2.0 * rate.abs() / (flexibility * margin);
+        let excursion = 2.0 * m.rate.abs() / (m.flexibility * margin);
         (excursion < HELD_EXCURSION_STEPS * dt)
             .then(|| reaction / laws::clutch_damper::held_stiffness(clutch))
+    }
+
+    /// The motion of coupling `coupling`'s measure in the current state, for the decisions at
+    /// its crossing ([`Simulator::holding_reaction`], [`Simulator::resting_contact`]).
+    fn measure_motion(&self, coupling: usize) -> MeasureMotion {
+        let b = &self.bases[self.current];
+        let d = b.dim;
+        let col = &b.measure[coupling * d..(coupling + 1) * d];
+        let (value, rate) = self.measure(coupling);
+        let piece = laws::piece(
+            &self.assembly.couplings[coupling].law,
+            b.config.states[coupling],
+        );
+        MeasureMotion {
+            rate,
+            acceleration: dot(col, &self.a[..d]),
+            flexibility: match self.options.solver {
+                SolverKind::PseudoModal => dot(col, col),
+                SolverKind::Full => b.measure_norm[coupling],
+            },
+            force: piece.stiffness * value + piece.offset + piece.damping * rate,
+        }
     }
 
     /// Holds clutch damper `coupling` at zero deflection, its holding spring deflected by
@@ -1498,22 +1523,13 @@ impl Simulator {
         let (State::Mesh(side), State::Mesh(laws::MeshState::Open)) = (now, next) else {
             return None;
         };
-        let law = &self.assembly.couplings[coupling].law;
-        let d = b.dim;
-        let col = &b.measure[coupling * d..(coupling + 1) * d];
-        let (delta, rate) = self.measure(coupling);
-        let flexibility = match self.options.solver {
-            SolverKind::PseudoModal => dot(col, col),
-            SolverKind::Full => b.measure_norm[coupling],
-        };
-        let piece = laws::piece(law, now);
-        let force = piece.stiffness * delta + piece.offset + piece.damping * rate;
-        let open = dot(col, &self.a[..d]) + flexibility * force;
-        let pushed_back = open * rate < 0.0;
+        let m = self.measure_motion(coupling);
+        let open = m.acceleration + m.flexibility * m.force;
+        let pushed_back = open * m.rate < 0.0;
         if !pushed_back {
             return None;
         }
-        let flight = 2.0 * rate.abs() / open.abs();
+        let flight = 2.0 * m.rate.abs() / open.abs();
         let (low, high) = b.bounds[coupling];
         // Just inside the flank (the crossing's partial step ends just past it).
         let inside = match side {
