@@ -19,10 +19,16 @@
 //! unloaded at its flank) and creeping to rest (30 rpm, 0 N·m: the smoothed drags and rolling
 //! resistance near zero speed), each after a first second that builds its bases; target: near
 //! standstill at most 2x the driving run.
+//!
+//! `transient_1s_chain_1000_nodes`: the CLI's run (`transient::run`: steps, peak torques,
+//! recording every 1 ms) of 1 s at a 1e-4 s step, pseudo-modal with 20 modes, of a chain of
+//! 1000 nodes and 999 damped shafts driven by a torque ramp; target: under 5 s. Its cost
+//! grows linearly with the nodes: the basis (all modes of the tridiagonal chain, O(n²) once)
+//! and per step O(n d) for the outputs of every element.
 
 use criterion::{BatchSize, Criterion, criterion_group, criterion_main};
 use driveline::model::Model;
-use driveline::transient::{Scenario, Simulator, SolverKind, SolverOptions};
+use driveline::transient::{self, Scenario, Simulator, SolverKind, SolverOptions};
 use std::hint::black_box;
 use std::path::PathBuf;
 
@@ -108,6 +114,44 @@ fn bench(c: &mut Criterion) {
         });
     }
     group.finish();
+
+    let (chain, scenario) = chain_1000_nodes();
+    let mut group = c.benchmark_group("transient_1s_chain_1000_nodes");
+    group.sample_size(10);
+    group.bench_function("pseudo_modal_20_modes", |b| {
+        b.iter(|| {
+            let out = transient::run(&chain, &scenario, scenario.solver_options(), &mut |_| {});
+            black_box(out.unwrap().recording.rows.len())
+        })
+    });
+    group.finish();
+}
+
+/// A chain of 1000 nodes (0.01 kg·m², the ends 0.1) and 999 shafts (1e6 N·m/rad, 0.5
+/// N·m·s/rad) from `n0`, and 1 s of it from 1000 rpm under a torque ramp of 10 to 50 N·m
+/// over 10 ms.
+fn chain_1000_nodes() -> (Model, Scenario) {
+    let n = 1000;
+    let mut text =
+        String::from("format = \"driveline-model/1\"\nname = \"chain\"\ninput = \"n0\"\n");
+    for i in 0..n {
+        let inertia = if i == 0 || i == n - 1 { 0.1 } else { 0.01 };
+        text += &format!("[[node]]\nname = \"n{i}\"\ninertia = {inertia}\n");
+    }
+    for i in 0..n - 1 {
+        text += &format!(
+            "[[element]]\ntype = \"shaft\"\nname = \"s{i}\"\nnodes = [\"n{i}\", \"n{}\"]\nstiffness = 1.0e6\ndamping = 0.5\ninertia = 0.0\n",
+            i + 1
+        );
+    }
+    let model = Model::from_toml_str(&text, "chain").unwrap();
+    let scenario = Scenario::from_toml_str(
+        "format = \"driveline-scenario/1\"\nduration = 1.0\nstep = 1.0e-4\noutput_interval = 1.0e-3\ninitial_rpm = 1000.0\nsolver = \"pseudo-modal\"\nmodes = 20\n[excitation]\nnode = \"n0\"\nmean_torque = [[0.0, 10.0], [0.01, 50.0]]\n",
+        "chain scenario",
+        None,
+    )
+    .unwrap();
+    (scenario.apply_to(&model).unwrap(), scenario)
 }
 
 criterion_group!(benches, bench);

@@ -361,7 +361,7 @@ impl Assembly {
             });
         }
 
-        let couplings = measures
+        let couplings: Vec<Coupling> = measures
             .into_iter()
             .filter_map(|(element, segment, measure, law, output_scale)| {
                 law.map(|law| Coupling {
@@ -374,6 +374,7 @@ impl Assembly {
                 })
             })
             .collect();
+        debug_assert!(couplings.is_sorted_by_key(|c| c.element), "element order");
 
         let road_loads = model
             .loads

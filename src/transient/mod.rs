@@ -723,16 +723,13 @@ impl Simulator {
     #[track_caller]
     pub fn element_output(&self, element: usize) -> f64 {
         assert!(element < self.assembly.element_names.len(), "element index");
-        match self
-            .assembly
-            .couplings
-            .iter()
-            .position(|c| c.element == element)
-        {
-            Some(ci) => {
-                let (d, dd) = self.measure(ci);
-                let c = &self.assembly.couplings[ci];
-                laws::force_in(&c.law, self.configuration().states[ci], d, dd) * c.output_scale
+        // Couplings are in element order: the element's first one by bisection.
+        let couplings = &self.assembly.couplings;
+        let first = couplings.partition_point(|c| c.element < element);
+        match couplings.get(first).filter(|c| c.element == element) {
+            Some(c) => {
+                let (d, dd) = self.measure(first);
+                laws::force_in(&c.law, self.configuration().states[first], d, dd) * c.output_scale
             }
             None => f64::NAN,
         }
