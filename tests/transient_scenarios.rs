@@ -20,9 +20,13 @@ fn surging() -> (Model, Scenario) {
 #[test]
 fn energy_balance_of_the_tip_in() {
     let (model, scenario) = surging();
-    for (kind, modes) in [
-        (SolverKind::Full, None),
-        (SolverKind::PseudoModal, Some(1000)),
+    // The torque held over each step (an FMU's input) and the scenario's law at each step's
+    // end (the trapezoidal rule: the work of the mean of the two ends' torques).
+    for (kind, modes, at_ends) in [
+        (SolverKind::Full, None, false),
+        (SolverKind::PseudoModal, Some(1000), false),
+        (SolverKind::Full, None, true),
+        (SolverKind::PseudoModal, Some(1000), true),
     ] {
         let mut options = scenario.solver_options();
         options.solver = kind;
@@ -32,15 +36,23 @@ fn energy_balance_of_the_tip_in() {
         let ex = &scenario.excitation;
         sim.initialize(scenario.initial_rpm, ex.mean_at(0.0))
             .unwrap();
+        if at_ends {
+            sim.set_torque(ex.torque(0.0, sim.angle(sim.assembly().input)))
+                .unwrap();
+        }
         let initial = sim.energy();
         for _ in 0..10_000 {
-            let t = ex.torque(sim.time(), sim.angle(sim.assembly().input));
-            sim.step(t).unwrap();
+            if at_ends {
+                sim.step_with(ex).unwrap();
+            } else {
+                let t = ex.torque(sim.time(), sim.angle(sim.assembly().input));
+                sim.step(t).unwrap();
+            }
         }
         let e = sim.energy();
         let residual = e.residual(&initial);
         eprintln!(
-            "{kind:?}: work {:.3} J, kinetic +{:.3}, strain +{:.4}, viscous {:.4}, modal {:.4}, \
+            "{kind:?}, torque at the ends {at_ends}: work {:.3} J, kinetic +{:.3}, strain +{:.4}, viscous {:.4}, modal {:.4}, \
              hysteresis {:.4}, drag {:.4}, road {:.4}; residual {residual:.3e} J ({:.2e} of the work), {} switches",
             e.engine_work,
             e.kinetic - initial.kinetic,

@@ -477,7 +477,11 @@ impl Slave {
                 }
             })?;
             let mut sim = Simulator::new(&model, self.options())?;
-            sim.initialize(self.param_value(&Param::InitialRpm), self.values[1])?;
+            sim.initialize_at(
+                self.param_value(&Param::InitialRpm),
+                self.values[1],
+                self.param_value(&Param::InitialAngle),
+            )?;
             self.engine = Some(sim);
             self.dirty = false;
         }

@@ -88,6 +88,8 @@ pub enum Param {
     Step,
     /// `initial_rpm`: engine speed at the start, rpm.
     InitialRpm,
+    /// `initial_angle`: angle of the input node (the crank) at the start, rad.
+    InitialAngle,
 }
 
 /// One segment of a field path inside an element table.
@@ -561,6 +563,16 @@ impl VariableTable {
                 .into(),
             Binding::Param(Param::InitialRpm),
         );
+        push(
+            "initial_angle".into(),
+            C::Parameter,
+            V::Fixed,
+            VarType::Real,
+            "rad",
+            Some(0.0),
+            "Angle of the input node (the crank angle) at the start; every other angle follows from the quasi-static deflection relative to it".into(),
+            Binding::Param(Param::InitialAngle),
+        );
         VariableTable { variables: vars }
     }
 
@@ -621,7 +633,11 @@ pub fn apply_parameters(model: &Model, values: &[(&Param, f64)]) -> Result<Model
                     _ => r.smoothing = Some(v),
                 }
             }
-            Param::ModalDamping | Param::Modes | Param::Step | Param::InitialRpm => {}
+            Param::ModalDamping
+            | Param::Modes
+            | Param::Step
+            | Param::InitialRpm
+            | Param::InitialAngle => {}
         }
     }
     for (e, value) in touched.into_iter().enumerate() {

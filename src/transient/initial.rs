@@ -37,12 +37,15 @@ pub(super) struct Initial {
 
 /// Consistent speeds for input speed `omega` (rad/s) and the quasi-static deflection under
 /// `torque`: `K(x) x = F - M a_rigid`, with `a_rigid` the uniform (rigid-body) acceleration of
-/// the unbalanced part of the loads, solved by a fixed point on the configuration.
+/// the unbalanced part of the loads, solved by a fixed point on the configuration. The
+/// deflection is placed by the input's rigid-body motion so that the input node's angle is
+/// `input_angle` (rad; when the input turns rigidly at all, else its angle is its deflection).
 pub(super) fn quasi_static(
     asm: &Assembly,
     sources: &[(SmoothSource, Vec<f64>)],
     omega: f64,
     torque: f64,
+    input_angle: f64,
 ) -> Result<Initial, TransientError> {
     let n = asm.reduced_dim;
     let mut cfg = Configuration::default_for(asm);
@@ -56,14 +59,16 @@ pub(super) fn quasi_static(
         .map(|k| (0..n).map(|i| input[i] * modes.shapes[(i, k)]).sum())
         .collect();
     let norm: f64 = c.iter().map(|x| x * x).sum();
-    let mut speeds = vec![0.0; n];
+    // Its shape with a unit input speed (zero when the input cannot turn rigidly).
+    let mut rigid_shape = vec![0.0; n];
     if norm > 0.0 {
         for (k, ck) in c.iter().enumerate() {
-            for (i, s) in speeds.iter_mut().enumerate() {
-                *s += omega * ck / norm * modes.shapes[(i, k)];
+            for (i, s) in rigid_shape.iter_mut().enumerate() {
+                *s += ck / norm * modes.shapes[(i, k)];
             }
         }
     }
+    let speeds: Vec<f64> = rigid_shape.iter().map(|u| omega * u).collect();
     // Forces at those speeds: torque, element dampers and smooth forces.
     let system = LinearSystem::new(asm, &cfg);
     let mut force: Vec<f64> = input.iter().map(|x| x * torque).collect();
@@ -160,6 +165,13 @@ pub(super) fn quasi_static(
         }
         seen.push(cfg);
         cfg = next;
+    }
+    // The rigid-body position that puts the input at its angle.
+    if norm > 0.0 {
+        let at: f64 = input.iter().zip(&angles).map(|(a, x)| a * x).sum();
+        for (x, u) in angles.iter_mut().zip(&rigid_shape) {
+            *x += (input_angle - at) * u;
+        }
     }
     Ok(Initial {
         configuration: cfg,

@@ -122,6 +122,21 @@ pub enum TransientError {
         /// Time of the step.
         time: f64,
     },
+    /// The engine torque at a step's end and the crank angle it gives there did not agree
+    /// within the iteration's bound (an excitation too steep in the crank angle for the step).
+    #[error(
+        "the engine torque at t = {time} s did not converge with the crank angle it depends on \
+         (residual {residual} N·m after {iterations} iterations): the excitation changes too \
+         steeply with the crank angle for the step"
+    )]
+    ExcitationNoConvergence {
+        /// End time of the step.
+        time: f64,
+        /// The last difference between the torque used and the torque at the angle reached.
+        residual: f64,
+        /// Iterations taken.
+        iterations: usize,
+    },
     /// A coupling changes its state more often within one internal step than a solution can
     /// (a chattering contact the integrator cannot resolve).
     #[error(
@@ -311,18 +326,48 @@ impl CrossingGuard {
 /// fused multiply-adds, the same order of operations).
 struct Step<'a> {
     simulator: &'a mut Simulator,
-    engine_torque: f64,
+    drive: Drive<'a>,
     /// The step length, `options.step` or shorter.
     length: f64,
 }
+
+/// How the engine torque acts over a step.
+#[derive(Clone, Copy)]
+enum Drive<'a> {
+    /// Held at this value from the step's start (a zero-order hold: an FMU's input).
+    Held(f64),
+    /// Given by a law of time and crank angle, taken at the end of the step (and of each part
+    /// of it), as the trapezoidal rule of the average-acceleration scheme takes every force.
+    Law(&'a dyn TorqueLaw),
+}
+
+/// An engine torque given as a function of time and of the input node's angle (the crank
+/// angle), for [`Simulator::step_with`].
+pub trait TorqueLaw {
+    /// Torque at time `t` (s) and crank angle `angle` (rad), N·m.
+    fn torque(&self, t: f64, angle: f64) -> f64;
+    /// A bound on the torque's magnitude near time `t`, N·m: the scale of the convergence
+    /// test of a step's torque (its crank angle depends on it).
+    fn magnitude(&self, t: f64) -> f64;
+    /// Whether the torque depends on the crank angle (else one evaluation per step).
+    fn depends_on_angle(&self) -> bool;
+}
+
+/// Iterations allowed to the engine torque at a step's end and its crank angle (the
+/// fixed point contracts by about `h²/(4 J) |dT/dangle|`, 1e-5 for an engine order on a
+/// flywheel at 1e-4 s: two passes suffice).
+const EXCITATION_ITERATIONS: usize = 8;
+
+/// Relative bound of the difference between the torque a step used and the torque at the
+/// crank angle it reached (of [`TorqueLaw::magnitude`]).
+const EXCITATION_TOLERANCE: f64 = 1e-12;
 
 impl pulp::WithSimd for Step<'_> {
     type Output = Result<(), TransientError>;
 
     #[inline(always)]
     fn with_simd<S: pulp::Simd>(self, _: S) -> Self::Output {
-        self.simulator
-            .step_in_place(self.engine_torque, self.length)
+        self.simulator.step_in_place(self.drive, self.length)
     }
 }
 
@@ -373,6 +418,8 @@ struct Workspace {
     /// guard's margins (per switching coupling).
     magnitudes: Vec<f64>,
     energy1: EnergyBalance,
+    /// The engine torque at the end of the trial step.
+    torque1: f64,
 }
 
 impl Simulator {
@@ -470,6 +517,7 @@ impl Simulator {
             packed: v(n + p + 2),
             magnitudes: v(basis::padded_rows(switching.len())),
             energy1: EnergyBalance::default(),
+            torque1: 0.0,
         };
         let guard = CrossingGuard {
             valid: false,
@@ -538,22 +586,42 @@ impl Simulator {
 
     /// Sets t = 0, every node at the rigid-body speed consistent with `initial_rpm` at the
     /// input node, and the deflections of the quasi-static state under `engine_torque` and the
-    /// loads at that speed (uniform acceleration when they do not balance).
+    /// loads at that speed (uniform acceleration when they do not balance), the input node at
+    /// angle 0 ([`Simulator::initialize_at`]).
     pub fn initialize(
         &mut self,
         initial_rpm: f64,
         engine_torque: f64,
     ) -> Result<(), TransientError> {
+        self.initialize_at(initial_rpm, engine_torque, 0.0)
+    }
+
+    /// [`Simulator::initialize`] with the input node (the crank) at `initial_angle` (rad): the
+    /// reference of the crank angle that engine orders and engine models read; every other
+    /// angle follows from the quasi-static deflection relative to it.
+    pub fn initialize_at(
+        &mut self,
+        initial_rpm: f64,
+        engine_torque: f64,
+        initial_angle: f64,
+    ) -> Result<(), TransientError> {
         for (what, value) in [
             ("initial rpm", initial_rpm),
             ("engine torque", engine_torque),
+            ("initial angle", initial_angle),
         ] {
             if !value.is_finite() {
                 return Err(TransientError::NotFinite { what, value });
             }
         }
         let omega = initial_rpm * std::f64::consts::PI / 30.0;
-        let init = initial::quasi_static(&self.assembly, &self.sources, omega, engine_torque)?;
+        let init = initial::quasi_static(
+            &self.assembly,
+            &self.sources,
+            omega,
+            engine_torque,
+            initial_angle,
+        )?;
         if let Some(w) = &init.warning {
             self.warn(w.clone());
         }
@@ -576,9 +644,53 @@ impl Simulator {
         let length = self.options.step;
         self.arch.dispatch(Step {
             simulator: self,
-            engine_torque,
+            drive: Drive::Held(engine_torque),
             length,
         })
+    }
+
+    /// Advances one internal step of `options.step` with the engine torque of `law` at the
+    /// step's end (its time and crank angle; the angle depends on the torque, so the two are
+    /// iterated to agreement): the trapezoidal rule of the scheme then integrates the
+    /// excitation to second order in the step, where a held torque is first order. The torque
+    /// at the step's start is the one the simulator holds: after [`Simulator::initialize`],
+    /// set it with [`Simulator::set_torque`] to the law's value at the initial time and angle.
+    pub fn step_with(&mut self, law: &dyn TorqueLaw) -> Result<(), TransientError> {
+        let length = self.options.step;
+        self.arch.dispatch(Step {
+            simulator: self,
+            drive: Drive::Law(law),
+            length,
+        })
+    }
+
+    /// Sets the engine torque from now on (the accelerations jump with it), as a step with a
+    /// held torque does at its start.
+    pub fn set_torque(&mut self, engine_torque: f64) -> Result<(), TransientError> {
+        if !self.initialized {
+            return Err(TransientError::NotInitialized);
+        }
+        if !engine_torque.is_finite() {
+            return Err(TransientError::NotFinite {
+                what: "engine torque",
+                value: engine_torque,
+            });
+        }
+        if engine_torque != self.torque {
+            // The equation at the current time with the new torque.
+            let b = &self.bases[self.current];
+            let change = engine_torque - self.torque;
+            for (a, m) in self.a[..b.dim].iter_mut().zip(&b.minv_input) {
+                *a += m * change;
+            }
+            self.torque = engine_torque;
+        }
+        Ok(())
+    }
+
+    /// The engine torque at the current time, N·m.
+    pub fn engine_torque(&self) -> f64 {
+        self.torque
     }
 
     /// Advances by `length` in `(0, options.step]` with the engine torque held: a step of
@@ -594,7 +706,7 @@ impl Simulator {
         }
         self.arch.dispatch(Step {
             simulator: self,
-            engine_torque,
+            drive: Drive::Held(engine_torque),
             length,
         })
     }
@@ -602,31 +714,21 @@ impl Simulator {
     /// [`Simulator::step_by`], inlined into [`Step::with_simd`] (compiled for each instruction
     /// set that [`pulp::Arch`] dispatches to); `dt` is `options.step` or shorter.
     #[inline(always)]
-    fn step_in_place(&mut self, engine_torque: f64, dt: f64) -> Result<(), TransientError> {
+    fn step_in_place(&mut self, drive: Drive, dt: f64) -> Result<(), TransientError> {
         if !self.initialized {
             return Err(TransientError::NotInitialized);
         }
-        if !engine_torque.is_finite() {
-            return Err(TransientError::NotFinite {
-                what: "engine torque",
-                value: engine_torque,
-            });
+        if let Drive::Held(engine_torque) = drive {
+            self.set_torque(engine_torque)?;
         }
-        if engine_torque != self.torque {
-            // The equation at the start of the step with the new held torque.
-            let b = &self.bases[self.current];
-            let change = engine_torque - self.torque;
-            for (a, m) in self.a[..b.dim].iter_mut().zip(&b.minv_input) {
-                *a += m * change;
-            }
-            self.torque = engine_torque;
-        }
+        let start = self.time();
         let full = dt == self.options.step;
         let mut remaining = dt;
         let mut nominal = full;
         let mut switches = 0;
         loop {
-            self.advance(remaining, nominal)?;
+            let from = start + (dt - remaining);
+            self.advance_driven(remaining, nominal, drive, from)?;
             let Some((coupling, s, next)) = self.first_crossing(remaining) else {
                 self.commit();
                 break;
@@ -642,7 +744,7 @@ impl Simulator {
             switches += 1;
             let h1 = s * remaining;
             if h1 > 1e-12 * dt {
-                self.advance(h1, false)?;
+                self.advance_driven(h1, false, drive, from)?;
                 self.commit();
             }
             if let Some(target) = self.holding_reaction(coupling, next, dt) {
@@ -1150,6 +1252,63 @@ impl Simulator {
         std::mem::swap(&mut self.a, &mut ws.a1);
         std::mem::swap(&mut self.g, &mut ws.g1);
         self.energy = ws.energy1;
+        self.torque = ws.torque1;
+    }
+
+    /// [`Simulator::advance`] of length `h` from time `from` under `drive`: a held torque is
+    /// the current one; a law's torque is the one at the end, `T(from + h, angle1)`, with the
+    /// crank angle `angle1` the step reaches under it, found by fixed-point iteration from the
+    /// angle extrapolated from the start (angle, speed and acceleration).
+    #[inline(always)]
+    fn advance_driven(
+        &mut self,
+        h: f64,
+        nominal: bool,
+        drive: Drive,
+        from: f64,
+    ) -> Result<(), TransientError> {
+        let law = match drive {
+            Drive::Held(_) => return self.advance(h, nominal, self.torque),
+            Drive::Law(law) => law,
+        };
+        let end = from + h;
+        let input = self.assembly.input;
+        if !law.depends_on_angle() {
+            return self.advance(h, nominal, self.checked(law.torque(end, 0.0))?);
+        }
+        let predicted = self.angle(input)
+            + h * self.speed(input)
+            + 0.5 * h * h * self.full_value(input, &self.a, false);
+        let tolerance = EXCITATION_TOLERANCE * law.magnitude(end);
+        let mut torque = self.checked(law.torque(end, predicted))?;
+        let mut residual = f64::NAN;
+        for _ in 0..EXCITATION_ITERATIONS {
+            self.advance(h, nominal, torque)?;
+            let reached = self.full_value(input, &self.ws.q1, true);
+            let next = self.checked(law.torque(end, reached))?;
+            residual = next - torque;
+            if residual.abs() <= tolerance {
+                return Ok(());
+            }
+            torque = next;
+        }
+        Err(TransientError::ExcitationNoConvergence {
+            time: end,
+            residual,
+            iterations: EXCITATION_ITERATIONS,
+        })
+    }
+
+    /// `torque` when finite, else the error naming it.
+    fn checked(&self, torque: f64) -> Result<f64, TransientError> {
+        if torque.is_finite() {
+            Ok(torque)
+        } else {
+            Err(TransientError::NotFinite {
+                what: "engine torque",
+                value: torque,
+            })
+        }
     }
 
     /// One Newmark step of length `h` in the current configuration, from the current state
@@ -1160,7 +1319,7 @@ impl Simulator {
     /// `q1 = q0 + h/2 (v0 + v1)` (algebraically the acceleration form `S a1 = f - C vp - K qp -
     /// B g1`, with one matrix-vector product fewer in modal coordinates).
     #[inline(always)]
-    fn advance(&mut self, h: f64, nominal: bool) -> Result<(), TransientError> {
+    fn advance(&mut self, h: f64, nominal: bool, tau: f64) -> Result<(), TransientError> {
         if !nominal {
             let b = &self.bases[self.current];
             self.scratch_op
@@ -1172,7 +1331,7 @@ impl Simulator {
         let p = b.smooth.len();
         let ws = &mut self.ws;
         let hh = 0.5 * h;
-        let tau = self.torque;
+        ws.torque1 = tau;
         let (q0, v0, a0) = (&self.q[..d], &self.v[..d], &self.a[..d]);
         // r = M vp + h/2 (f - K (q0 + h/2 v0)).
         if b.diagonal_stiffness && b.mass.is_none() {
@@ -1243,7 +1402,9 @@ impl Simulator {
             e.viscous += h * dot(&ws.t[..d], &ws.r[..d]);
             matvec(&b.c_modal, d, d, &ws.t, &mut ws.r);
             e.modal += h * dot(&ws.t[..d], &ws.r[..d]);
-            e.engine_work += h * tau * dot(&b.input[..d], &ws.t[..d]);
+            // The trapezoidal rule's work of the torque (mean of the step's two ends).
+            let mean_torque = 0.5 * (self.torque + tau);
+            e.engine_work += h * mean_torque * dot(&b.input[..d], &ws.t[..d]);
             for j in 0..p {
                 let dm = h * dot(&b.nl[j * d..(j + 1) * d], &ws.t[..d]);
                 let work = 0.5 * (self.g[j] + ws.g1[j]) * dm;
@@ -1274,7 +1435,7 @@ impl Simulator {
         x[..d].copy_from_slice(&self.ws.q1[..d]);
         x[d..d + p].copy_from_slice(&self.ws.g1);
         x[d + p] = 1.0;
-        x[d + p + 1] = self.torque;
+        x[d + p + 1] = self.ws.torque1;
         let rows = basis::padded_rows(self.switching.len());
         matvec(&b.switch_rows, rows, d + p + 2, x, &mut self.ws.ends);
         let mut best: Option<(usize, f64, State)> = None;
@@ -1320,7 +1481,7 @@ impl Simulator {
         let (weights, reference) = (&guard.weights[..d + p + 1], &guard.reference[..d + p + 1]);
         let total = weighted_distance(&weights[..d], &self.ws.q1[..d], &reference[..d])
             + weighted_distance(&weights[d..d + p], &self.ws.g1, &reference[d..d + p])
-            + weights[d + p] * (self.torque - reference[d + p]).abs();
+            + weights[d + p] * (self.ws.torque1 - reference[d + p]).abs();
         // The sum's own rounding (a relative (d + p + 2) epsilon, taken four times over).
         let guard = &mut self.guard;
         if total * (1.0 + rounding_factor(d + p)) < 1.0 {
@@ -1391,7 +1552,7 @@ impl Simulator {
         weights[d + p] = scaled_max(column(d + p + 1), magnitudes);
         guard.reference[..d].copy_from_slice(&self.ws.q1[..d]);
         guard.reference[d..d + p].copy_from_slice(&self.ws.g1);
-        guard.reference[d + p] = self.torque;
+        guard.reference[d + p] = self.ws.torque1;
         guard.valid = true;
         guard.cleared = false;
     }

@@ -1,6 +1,8 @@
-//! Running a scenario: the engine-torque law evaluated at the start of every internal step (the
-//! same calls an FMU importer makes), the recorded channels of the CSV contract and the
-//! summary measurements (surging frequency, back-out speeds, rattle impacts).
+//! Running a scenario: the engine-torque law taken at the end of every internal step, at its
+//! time and crank angle ([`Simulator::step_with`]: the trapezoidal rule, second order in the
+//! step; an FMU importer holds its input over a communication step instead), the recorded
+//! channels of the CSV contract and the summary measurements (surging frequency, back-out
+//! speeds, rattle impacts).
 
 use super::scenario::{ModalDamping, Scenario, SummaryKind};
 use super::{Simulator, SolverOptions, TransientError};
@@ -39,7 +41,8 @@ pub enum RunError {
 #[derive(Debug, Clone, PartialEq)]
 pub struct Recording {
     /// Column names: `time`, `<node>.speed`/`<node>.velocity`, `<element>.torque`, then the
-    /// extras `<node>.rpm`, `<clutch>.stage`, `<mesh>.contact`, `engine.torque`.
+    /// extras `<node>.rpm`, `<clutch>.stage`, `<mesh>.contact`, `engine.torque` and the input
+    /// node's (the crank's) angle `<input>.angle`.
     pub columns: Vec<String>,
     /// Rows of values.
     pub rows: Vec<Vec<f64>>,
@@ -94,7 +97,11 @@ pub fn run(
         sim.set_mode_damping(list)?;
     }
     let ex = &scenario.excitation;
-    sim.initialize(scenario.initial_rpm, ex.mean_at(0.0))?;
+    sim.initialize_at(
+        scenario.initial_rpm,
+        ex.mean_at(0.0),
+        scenario.initial_angle,
+    )?;
     let asm = sim.assembly().clone();
     let input = asm.input;
 
@@ -140,8 +147,9 @@ pub fn run(
         ));
     }
     columns.push("engine.torque".to_string());
+    columns.push(format!("{}.angle", asm.dofs[input].name));
 
-    let record = |sim: &Simulator, torque: f64| -> Vec<f64> {
+    let record = |sim: &Simulator| -> Vec<f64> {
         let mut row = Vec::with_capacity(columns.len());
         row.push(sim.time());
         row.extend((0..asm.dofs.len()).map(|d| sim.speed(d)));
@@ -170,7 +178,8 @@ pub fn run(
                 _ => f64::NAN,
             });
         }
-        row.push(torque);
+        row.push(sim.engine_torque());
+        row.push(sim.angle(input));
         row
     };
 
@@ -178,7 +187,8 @@ pub fn run(
     let total = (scenario.duration / dt).round() as u64;
     let every = (scenario.output_interval / dt).round() as u64;
     let from = scenario.summary.from.unwrap_or(ex.settled_after());
-    let mut rows = vec![record(&sim, ex.torque(0.0, sim.angle(input)))];
+    sim.set_torque(ex.torque(0.0, sim.angle(input)))?;
+    let mut rows = vec![record(&sim)];
     let mut peaks = vec![0.0f64; with_law.len()];
     // Rattle bookkeeping per backlash mesh: impacts, largest force, force of the episode.
     let mut impacts = vec![0u64; meshes.len()];
@@ -209,8 +219,8 @@ pub fn run(
         .fold((0, 0.0f64), |m, (i, f)| if f > m.1 { (i, f) } else { m });
     let mut largest_load = largest_road(&sim, initial_loads);
     for k in 1..=total {
-        let torque = ex.torque(sim.time(), sim.angle(input));
-        sim.step(torque)?;
+        sim.step_with(ex)?;
+        let torque = sim.engine_torque();
         if let Some(value) = sim.non_finite_state() {
             let (i, load) = largest_load;
             let source_name = match with_law.get(i) {
@@ -260,7 +270,7 @@ pub fn run(
             }
         }
         if k % every == 0 {
-            rows.push(record(&sim, torque));
+            rows.push(record(&sim));
         }
         if total >= 20 && k * 20 / total > last_report {
             last_report = k * 20 / total;

@@ -115,12 +115,32 @@ impl Excitation {
                 .sum::<f64>()
     }
 
+    /// The largest magnitude the torque can have at time `t`: the mean's plus every order's
+    /// amplitude.
+    fn magnitude_at(&self, t: f64) -> f64 {
+        self.mean_at(t).abs() + self.orders.iter().map(|o| o.amplitude.abs()).sum::<f64>()
+    }
+
     /// Time after which the mean torque no longer changes (0 for a constant).
     pub fn settled_after(&self) -> f64 {
         match &self.mean {
             MeanTorque::Constant(_) => 0.0,
             MeanTorque::Table(rows) => rows[rows.len() - 1].0,
         }
+    }
+}
+
+impl super::TorqueLaw for Excitation {
+    fn torque(&self, t: f64, angle: f64) -> f64 {
+        Excitation::torque(self, t, angle)
+    }
+
+    fn magnitude(&self, t: f64) -> f64 {
+        self.magnitude_at(t)
+    }
+
+    fn depends_on_angle(&self) -> bool {
+        !self.orders.is_empty()
     }
 }
 
@@ -174,6 +194,8 @@ pub struct Scenario {
     pub output_interval: f64,
     /// Engine speed at t = 0, rpm.
     pub initial_rpm: f64,
+    /// Angle of the input node (the crank) at t = 0, rad: the reference of the orders' phases.
+    pub initial_angle: f64,
     /// Solver (None: pseudo-modal unless the command line says otherwise).
     pub solver: Option<SolverKind>,
     /// Retained modes.
@@ -200,6 +222,8 @@ struct Raw {
     output_interval: Option<f64>,
     #[serde(default)]
     initial_rpm: f64,
+    #[serde(default)]
+    initial_angle: f64,
     #[serde(default)]
     solver: Option<String>,
     #[serde(default)]
@@ -328,6 +352,7 @@ impl Scenario {
             }
         };
         bounded("initial_rpm", raw.initial_rpm)?;
+        bounded("initial_angle", raw.initial_angle)?;
         let solver = match raw.solver.as_deref() {
             None => None,
             Some("pseudo-modal") => Some(SolverKind::PseudoModal),
@@ -497,6 +522,7 @@ impl Scenario {
             step,
             output_interval,
             initial_rpm: raw.initial_rpm,
+            initial_angle: raw.initial_angle,
             solver,
             modes,
             max_frequency,

@@ -216,3 +216,19 @@ def test_a_null_log_category_is_refused_by_index(fmu):
     text = " ".join(m[2] for m in inst.errors())
     assert "categories[1] is null or not UTF-8" in text, text
     inst.close()
+
+
+@pytest.mark.parametrize("torque", [0.0, 80.0, -50.0])
+def test_the_crank_starts_at_the_initial_angle(fmu, torque):
+    """At t = 0 the input node's angle is `initial_angle` whatever the torque deflects (the
+    crank angle's reference for an engine model); the deflections relative to it do not depend
+    on it: the speeds and the clutch torque are the same at either angle."""
+    readings = []
+    for angle in (0.0, 1.3):
+        inst = instance(fmu)
+        inst.start({"initial_rpm": 2000.0, "initial_angle": angle}, torque=torque)
+        (crank,) = inst.get("flywheel.angle")
+        assert abs(crank - angle) <= 1e-12, (torque, angle, crank)
+        readings.append(inst.get("clutch.torque", *SPEEDS))
+        inst.close()
+    assert np.allclose(readings[0], readings[1], rtol=1e-9, atol=1e-9), readings

@@ -1,0 +1,208 @@
+//! The excitation enters each step at its end, as the trapezoidal rule of the
+//! average-acceleration scheme takes every force: a torque table at the step's end time and an
+//! engine order at the crank angle the step reaches (iterated with it). Both integrate to
+//! second order in the step: halving it from 4e-4 to 5e-5 s divides the error against a run
+//! at a 16x smaller step by 4 each time, with both solvers, on a linear chain under a torque
+//! ramp and on a clutch damper with hysteresis under an engine order.
+
+use driveline::model::Model;
+use driveline::transient::{self, Scenario, Simulator, SolverKind};
+
+/// Four inertias, three spring-dampers.
+const CHAIN: &str = r#"
+format = "driveline-model/1"
+name = "chain4"
+input = "engine"
+[[node]]
+name = "engine"
+inertia = 0.1
+[[node]]
+name = "hub"
+inertia = 0.01
+[[node]]
+name = "gear"
+inertia = 0.05
+[[node]]
+name = "load"
+inertia = 0.5
+[[element]]
+type = "spring"
+name = "k1"
+nodes = ["engine", "hub"]
+stiffness = 500.0
+damping = 0.2
+[[element]]
+type = "spring"
+name = "k2"
+nodes = ["hub", "gear"]
+stiffness = 2000.0
+damping = 0.5
+[[element]]
+type = "spring"
+name = "k3"
+nodes = ["gear", "load"]
+stiffness = 5000.0
+damping = 1.0
+"#;
+
+/// A flywheel on a clutch damper with smoothed dry-friction hysteresis, a hub and a load: the
+/// loaded damper stays in its first drive stage (deflection about 0.08 rad of 0.5).
+const CLUTCH: &str = r#"
+format = "driveline-model/1"
+name = "clutch_rig"
+input = "flywheel"
+[[node]]
+name = "flywheel"
+inertia = 0.15
+[[node]]
+name = "hub"
+inertia = 0.005
+[[node]]
+name = "load"
+inertia = 1.0
+[[element]]
+type = "clutch_damper"
+name = "clutch"
+nodes = ["flywheel", "hub"]
+drive = [ { until = 0.5, stiffness = 300.0, hysteresis = 10.0 } ]
+coast = [ { until = 0.5, stiffness = 300.0, hysteresis = 10.0 } ]
+preload_drive = 4.0
+preload_coast = 3.0
+smoothing = 100.0
+[[element]]
+type = "spring"
+name = "shaft"
+nodes = ["hub", "load"]
+stiffness = 2000.0
+damping = 0.5
+"#;
+
+/// Every node's speed every 2 ms of 0.2 s of `scenario_tail` (an `[excitation]` table) on
+/// `model` at `step`.
+fn speeds(model: &str, solver: SolverKind, step: f64, excitation: &str) -> (Vec<f64>, u64) {
+    let model = Model::from_toml_str(model, "model.toml").unwrap();
+    let solver = match solver {
+        SolverKind::PseudoModal => "pseudo-modal",
+        SolverKind::Full => "full",
+    };
+    let text = format!(
+        "format = \"driveline-scenario/1\"\nduration = 0.2\nstep = {step:e}\noutput_interval = 2.0e-3\ninitial_rpm = 1000.0\nsolver = \"{solver}\"\nmodal_damping = 0.02\n{excitation}"
+    );
+    let scenario = Scenario::from_toml_str(&text, "scenario.toml", None).unwrap();
+    let model = scenario.apply_to(&model).unwrap();
+    let out = transient::run(&model, &scenario, scenario.solver_options(), &mut |_| {}).unwrap();
+    let rec = &out.recording;
+    let columns: Vec<usize> = (0..rec.columns.len())
+        .filter(|&c| rec.columns[c].ends_with(".speed"))
+        .collect();
+    let values = rec
+        .rows
+        .iter()
+        .flat_map(|row| columns.iter().map(|&c| row[c]))
+        .collect();
+    let switches = out.summary["configuration_switches"].as_u64().unwrap();
+    (values, switches)
+}
+
+/// The RMS differences to the reference at the steps 4e-4, 2e-4, 1e-4, 5e-5 s, and their
+/// ratios on each halving; asserts 4 ± 0.5 (second order; the reference at 5e-5/16 s biases
+/// the last ratio by at most (1/16)² of it).
+fn assert_second_order(model: &str, excitation: &str, what: &str) {
+    for solver in [SolverKind::PseudoModal, SolverKind::Full] {
+        let (reference, switches) = speeds(model, solver, 5e-5 / 16.0, excitation);
+        assert_eq!(switches, 0, "{what}: the configuration must not change");
+        let error = |step: f64| {
+            let (run, _) = speeds(model, solver, step, excitation);
+            assert_eq!(run.len(), reference.len());
+            let sum: f64 = run
+                .iter()
+                .zip(&reference)
+                .map(|(a, b)| (a - b) * (a - b))
+                .sum();
+            (sum / run.len() as f64).sqrt()
+        };
+        let errors: Vec<f64> = [4e-4, 2e-4, 1e-4, 5e-5].into_iter().map(error).collect();
+        let ratios: Vec<f64> = errors.windows(2).map(|w| w[0] / w[1]).collect();
+        let shown: Vec<String> = errors.iter().map(|e| format!("{e:.3e}")).collect();
+        eprintln!("{what}, {solver:?}: RMS errors {shown:?}, ratios {ratios:.3?}");
+        for r in ratios {
+            assert!((r - 4.0).abs() <= 0.5, "{what}, {solver:?}: ratio {r}");
+        }
+    }
+}
+
+#[test]
+fn a_torque_table_integrates_to_second_order() {
+    // A ramp of 100 N·m over 50 ms (its corners on every step's grid).
+    assert_second_order(
+        CHAIN,
+        "[excitation]\nmean_torque = [[0.0, 0.0], [0.05, 100.0]]\n",
+        "ramp on a 4-inertia chain",
+    );
+}
+
+#[test]
+fn an_engine_order_integrates_to_second_order() {
+    // Order 2 at 1000 rpm: 33 Hz, 40 N·m around 30 N·m.
+    assert_second_order(
+        CLUTCH,
+        "[excitation]\nmean_torque = 30.0\norders = [ { order = 2.0, amplitude = 40.0, phase = 0.3 } ]\n",
+        "engine order on a clutch damper",
+    );
+}
+
+/// The crank angle's reference: at t = 0 the input node is at `initial_angle` whatever the
+/// torque deflects, an order's phase refers to it (the CSV's first row), and every other angle
+/// follows from the quasi-static deflection relative to it (the same at either angle).
+#[test]
+fn the_input_node_starts_at_the_initial_angle() {
+    let car =
+        std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("examples/compact_fwd_car.toml");
+    let car = Model::from_path(&car).unwrap();
+    let (order, amplitude, phase) = (2.0, 20.0, 0.4);
+    for mean in [0.0, 80.0, -50.0] {
+        let mut relative = Vec::new();
+        for initial_angle in [0.0, 1.3] {
+            let text = format!(
+                "format = \"driveline-scenario/1\"\nduration = 1.0e-3\nstep = 1.0e-4\noutput_interval = 1.0e-4\ninitial_rpm = 2000.0\ninitial_angle = {initial_angle:e}\n[excitation]\nmean_torque = {mean:e}\norders = [ {{ order = {order:e}, amplitude = {amplitude:e}, phase = {phase:e} }} ]\n"
+            );
+            let scenario = Scenario::from_toml_str(&text, "scenario.toml", None).unwrap();
+            let model = scenario.apply_to(&car).unwrap();
+            let out =
+                transient::run(&model, &scenario, scenario.solver_options(), &mut |_| {}).unwrap();
+            let rec = &out.recording;
+            let first = |name: &str| rec.column(name).unwrap()[0];
+            assert_eq!(first("time"), 0.0);
+            assert!(
+                (first("flywheel.angle") - initial_angle).abs() <= 1e-12,
+                "{mean} N·m, {initial_angle} rad: angle {}",
+                first("flywheel.angle")
+            );
+            let expected = mean + amplitude * (order * initial_angle + phase).sin();
+            assert!(
+                (first("engine.torque") - expected).abs() <= 1e-12 * (1.0 + expected.abs()),
+                "{mean} N·m, {initial_angle} rad: torque {} vs {expected}",
+                first("engine.torque")
+            );
+            // Every angle less the crank's share of the rigid-body motion (the speeds of the
+            // initial state are rigid: node d turns speed(d) / speed(input) as fast).
+            let mut sim = Simulator::new(&model, scenario.solver_options()).unwrap();
+            sim.initialize_at(2000.0, mean, initial_angle).unwrap();
+            let input = sim.assembly().input;
+            assert!((sim.angle(input) - initial_angle).abs() <= 1e-12);
+            let ratio = |d: usize| sim.speed(d) / sim.speed(input);
+            let dofs = sim.assembly().dofs.len();
+            relative.push(
+                (0..dofs)
+                    .map(|d| sim.angle(d) - ratio(d) * sim.angle(input))
+                    .collect::<Vec<f64>>(),
+            );
+        }
+        for (a, b) in relative[0].iter().zip(&relative[1]) {
+            assert!(
+                (a - b).abs() <= 1e-9 * (1.0 + a.abs()),
+                "{mean} N·m: {a} vs {b}"
+            );
+        }
+    }
+}
