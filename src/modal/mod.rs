@@ -12,14 +12,19 @@
 //! - else densely: Cholesky of `K + s M`, self-adjoint eigensolver of the shift-invert form
 //!   (see `dense`), O(n³).
 //!
-//! Shapes are M-orthonormal in reduced coordinates.
+//! Shapes are M-orthonormal in reduced coordinates. [`solve_damped`] gives the complex modes
+//! of a configuration with its dampers (see `damped`).
 #![forbid(unsafe_code)]
 
+mod damped;
 mod dense;
 mod energy;
 mod krylov;
 mod tridiagonal;
 
+pub use damped::{
+    DampedMode, DampedModes, MAX_DAMPED_COORDINATES, solve_damped, solve_damped_system,
+};
 pub use energy::{ModeEnergy, mode_energy};
 
 use crate::assembly::Assembly;
@@ -51,6 +56,12 @@ pub enum ModalError {
     /// The tridiagonal solver was asked for a pencil that is not tridiagonal in any order.
     #[error("the reduced pencil is not tridiagonal in any coordinate order")]
     NotTridiagonal,
+    /// A modal damping ratio that is negative or not finite.
+    #[error("the modal damping ratio {ratio} must be finite and >= 0")]
+    InvalidModalDamping {
+        /// The ratio given.
+        ratio: f64,
+    },
     /// `K + s M` could not be factorized.
     #[error("the shifted stiffness matrix could not be factorized (shift {shift})")]
     ShiftFactorization {
