@@ -156,26 +156,6 @@ fn stiff_compliant_mesh_converges_to_the_rigid_ratio() {
     }
 }
 
-fn chain(segments: usize, mass_model: &str) -> String {
-    format!(
-        r#"format = "driveline-model/1"
-name = "fe_chain"
-[[node]]
-name = "left"
-[[node]]
-name = "right"
-[[element]]
-type = "shaft"
-name = "rod"
-nodes = ["left", "right"]
-stiffness = 1.0e4
-inertia = 0.5
-segments = {segments}
-mass_model = "{mass_model}"
-"#
-    )
-}
-
 #[test]
 fn free_free_fe_chain_matches_the_discrete_dispersion_relation() {
     let big_n = 12;

@@ -75,3 +75,25 @@ pub fn assert_close(a: &[f64], b: &[f64], rel: f64, floor: f64) {
         );
     }
 }
+
+/// A free-free rod of 1e4 N·m/rad and 0.5 kg·m² between two massless end nodes, in
+/// `segments` elements with the `mass_model` ("consistent" or "lumped").
+pub fn chain(segments: usize, mass_model: &str) -> String {
+    format!(
+        r#"format = "driveline-model/1"
+name = "fe_chain"
+[[node]]
+name = "left"
+[[node]]
+name = "right"
+[[element]]
+type = "shaft"
+name = "rod"
+nodes = ["left", "right"]
+stiffness = 1.0e4
+inertia = 0.5
+segments = {segments}
+mass_model = "{mass_model}"
+"#
+    )
+}
