@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="compact_fwd_car" guid="{f17d7170-3734-fda9-79e4-f4dade729624}" description="Compact FWD car (Renault Megane class), 2nd gear, two-shaft gearbox, unequal drive shafts, tyres and chassis" generationTool="Driveline fmu-build 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="compact_fwd_car" guid="{d0f200ac-f30e-8c06-f7d0-c3d360ab1605}" description="Compact FWD car (Renault Megane class), 2nd gear, two-shaft gearbox, unequal drive shafts, tyres and chassis" generationTool="Driveline fmu-build 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="Driveline" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="s">
@@ -449,6 +449,9 @@
     </ScalarVariable>
     <ScalarVariable name="initial_rpm" valueReference="126" description="Engine speed at the start (rigid-body motion at kinematically consistent speeds)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="rpm" start="1000"/>
+    </ScalarVariable>
+    <ScalarVariable name="initial_angle" valueReference="127" description="Angle of the input node (the crank angle) at the start; every other angle follows from the quasi-static deflection relative to it" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="rad" displayUnit="deg" start="0"/>
     </ScalarVariable>
   </ModelVariables>
   <ModelStructure>

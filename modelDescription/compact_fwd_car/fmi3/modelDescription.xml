@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="3.0" modelName="compact_fwd_car" instantiationToken="{f17d7170-3734-fda9-79e4-f4dade729624}" description="Compact FWD car (Renault Megane class), 2nd gear, two-shaft gearbox, unequal drive shafts, tyres and chassis" generationTool="Driveline fmu-build 0.1.0" variableNamingConvention="structured">
+<fmiModelDescription fmiVersion="3.0" modelName="compact_fwd_car" instantiationToken="{d0f200ac-f30e-8c06-f7d0-c3d360ab1605}" description="Compact FWD car (Renault Megane class), 2nd gear, two-shaft gearbox, unequal drive shafts, tyres and chassis" generationTool="Driveline fmu-build 0.1.0" variableNamingConvention="structured">
   <CoSimulation modelIdentifier="Driveline" canHandleVariableCommunicationStepSize="true" canGetAndSetFMUState="true" canSerializeFMUState="true" providesDirectionalDerivatives="false" providesAdjointDerivatives="false" canBeInstantiatedOnlyOncePerProcess="false" maxOutputDerivativeOrder="0" hasEventMode="false" providesIntermediateUpdate="false" canReturnEarlyAfterIntermediateUpdate="false"/>
   <UnitDefinitions>
     <Unit name="s">
@@ -196,6 +196,7 @@
     <Int32 name="solver.modes" valueReference="124" description="Number of retained modes (pseudo-modal solver)" causality="parameter" variability="fixed" initial="exact" start="20"/>
     <Float64 name="solver.step" valueReference="125" description="Internal integration step (the last of a communication step that is not a multiple of it is shortened)" causality="parameter" variability="fixed" initial="exact" unit="s" start="0.0001"/>
     <Float64 name="initial_rpm" valueReference="126" description="Engine speed at the start (rigid-body motion at kinematically consistent speeds)" causality="parameter" variability="fixed" initial="exact" unit="rpm" start="1000"/>
+    <Float64 name="initial_angle" valueReference="127" description="Angle of the input node (the crank angle) at the start; every other angle follows from the quasi-static deflection relative to it" causality="parameter" variability="fixed" initial="exact" unit="rad" displayUnit="deg" start="0"/>
   </ModelVariables>
   <ModelStructure>
     <Output valueReference="2" dependencies=""/>

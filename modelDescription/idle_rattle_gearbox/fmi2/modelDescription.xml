@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="idle_rattle_gearbox" guid="{8998174c-5b7f-71d8-8c14-9e981ebdf789}" description="Neutral two-shaft gearbox at idle: flywheel, clutch damper, input shaft pinions, two loose gears with backlash and drag, countershaft with drag to ground" generationTool="Driveline fmu-build 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="idle_rattle_gearbox" guid="{1bd93058-b19e-bfe8-a5cb-67d7ba915119}" description="Neutral two-shaft gearbox at idle: flywheel, clutch damper, input shaft pinions, two loose gears with backlash and drag, countershaft with drag to ground" generationTool="Driveline fmu-build 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="Driveline" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="s">
@@ -211,6 +211,9 @@
     </ScalarVariable>
     <ScalarVariable name="initial_rpm" valueReference="53" description="Engine speed at the start (rigid-body motion at kinematically consistent speeds)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="rpm" start="1000"/>
+    </ScalarVariable>
+    <ScalarVariable name="initial_angle" valueReference="54" description="Angle of the input node (the crank angle) at the start; every other angle follows from the quasi-static deflection relative to it" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="rad" displayUnit="deg" start="0"/>
     </ScalarVariable>
   </ModelVariables>
   <ModelStructure>

@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="3.0" modelName="idle_rattle_gearbox" instantiationToken="{8998174c-5b7f-71d8-8c14-9e981ebdf789}" description="Neutral two-shaft gearbox at idle: flywheel, clutch damper, input shaft pinions, two loose gears with backlash and drag, countershaft with drag to ground" generationTool="Driveline fmu-build 0.1.0" variableNamingConvention="structured">
+<fmiModelDescription fmiVersion="3.0" modelName="idle_rattle_gearbox" instantiationToken="{1bd93058-b19e-bfe8-a5cb-67d7ba915119}" description="Neutral two-shaft gearbox at idle: flywheel, clutch damper, input shaft pinions, two loose gears with backlash and drag, countershaft with drag to ground" generationTool="Driveline fmu-build 0.1.0" variableNamingConvention="structured">
   <CoSimulation modelIdentifier="Driveline" canHandleVariableCommunicationStepSize="true" canGetAndSetFMUState="true" canSerializeFMUState="true" providesDirectionalDerivatives="false" providesAdjointDerivatives="false" canBeInstantiatedOnlyOncePerProcess="false" maxOutputDerivativeOrder="0" hasEventMode="false" providesIntermediateUpdate="false" canReturnEarlyAfterIntermediateUpdate="false"/>
   <UnitDefinitions>
     <Unit name="s">
@@ -104,6 +104,7 @@
     <Int32 name="solver.modes" valueReference="51" description="Number of retained modes (pseudo-modal solver)" causality="parameter" variability="fixed" initial="exact" start="20"/>
     <Float64 name="solver.step" valueReference="52" description="Internal integration step (the last of a communication step that is not a multiple of it is shortened)" causality="parameter" variability="fixed" initial="exact" unit="s" start="0.0001"/>
     <Float64 name="initial_rpm" valueReference="53" description="Engine speed at the start (rigid-body motion at kinematically consistent speeds)" causality="parameter" variability="fixed" initial="exact" unit="rpm" start="1000"/>
+    <Float64 name="initial_angle" valueReference="54" description="Angle of the input node (the crank angle) at the start; every other angle follows from the quasi-static deflection relative to it" causality="parameter" variability="fixed" initial="exact" unit="rad" displayUnit="deg" start="0"/>
   </ModelVariables>
   <ModelStructure>
     <Output valueReference="2" dependencies=""/>

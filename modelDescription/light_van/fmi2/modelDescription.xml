@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="light_van" guid="{89dd727c-59f8-615f-a06d-28a7c8d7e7b8}" description="Light FWD van (Renault Master class), 1st gear, one-piece left and two-piece right drive shaft with Hooke&apos;s joints" generationTool="Driveline fmu-build 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="light_van" guid="{4befd6bc-8c4d-ff7d-4836-9aec8538f1a8}" description="Light FWD van (Renault Master class), 1st gear, one-piece left and two-piece right drive shaft with Hooke&apos;s joints" generationTool="Driveline fmu-build 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="Driveline" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="s">
@@ -386,6 +386,9 @@
     </ScalarVariable>
     <ScalarVariable name="initial_rpm" valueReference="105" description="Engine speed at the start (rigid-body motion at kinematically consistent speeds)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="rpm" start="1000"/>
+    </ScalarVariable>
+    <ScalarVariable name="initial_angle" valueReference="106" description="Angle of the input node (the crank angle) at the start; every other angle follows from the quasi-static deflection relative to it" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="rad" displayUnit="deg" start="0"/>
     </ScalarVariable>
   </ModelVariables>
   <ModelStructure>

@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="3.0" modelName="light_van" instantiationToken="{89dd727c-59f8-615f-a06d-28a7c8d7e7b8}" description="Light FWD van (Renault Master class), 1st gear, one-piece left and two-piece right drive shaft with Hooke&apos;s joints" generationTool="Driveline fmu-build 0.1.0" variableNamingConvention="structured">
+<fmiModelDescription fmiVersion="3.0" modelName="light_van" instantiationToken="{4befd6bc-8c4d-ff7d-4836-9aec8538f1a8}" description="Light FWD van (Renault Master class), 1st gear, one-piece left and two-piece right drive shaft with Hooke&apos;s joints" generationTool="Driveline fmu-build 0.1.0" variableNamingConvention="structured">
   <CoSimulation modelIdentifier="Driveline" canHandleVariableCommunicationStepSize="true" canGetAndSetFMUState="true" canSerializeFMUState="true" providesDirectionalDerivatives="false" providesAdjointDerivatives="false" canBeInstantiatedOnlyOncePerProcess="false" maxOutputDerivativeOrder="0" hasEventMode="false" providesIntermediateUpdate="false" canReturnEarlyAfterIntermediateUpdate="false"/>
   <UnitDefinitions>
     <Unit name="s">
@@ -175,6 +175,7 @@
     <Int32 name="solver.modes" valueReference="103" description="Number of retained modes (pseudo-modal solver)" causality="parameter" variability="fixed" initial="exact" start="20"/>
     <Float64 name="solver.step" valueReference="104" description="Internal integration step (the last of a communication step that is not a multiple of it is shortened)" causality="parameter" variability="fixed" initial="exact" unit="s" start="0.0001"/>
     <Float64 name="initial_rpm" valueReference="105" description="Engine speed at the start (rigid-body motion at kinematically consistent speeds)" causality="parameter" variability="fixed" initial="exact" unit="rpm" start="1000"/>
+    <Float64 name="initial_angle" valueReference="106" description="Angle of the input node (the crank angle) at the start; every other angle follows from the quasi-static deflection relative to it" causality="parameter" variability="fixed" initial="exact" unit="rad" displayUnit="deg" start="0"/>
   </ModelVariables>
   <ModelStructure>
     <Output valueReference="2" dependencies=""/>

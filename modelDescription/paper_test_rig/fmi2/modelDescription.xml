@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="paper_test_rig" guid="{b3bb4f47-0dba-aa56-d957-31f5768daba9}" description="Paper test rig (fig. 10): exciter, flywheel, clutch, three-shaft five-speed gearbox in 4th, drive shaft, wheel inertia, mechanical low-pass filter" generationTool="Driveline fmu-build 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="paper_test_rig" guid="{5fa4a5e0-1d5b-299b-c5d2-7131b77188d6}" description="Paper test rig (fig. 10): exciter, flywheel, clutch, three-shaft five-speed gearbox in 4th, drive shaft, wheel inertia, mechanical low-pass filter" generationTool="Driveline fmu-build 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="Driveline" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="s">
@@ -571,6 +571,9 @@
     </ScalarVariable>
     <ScalarVariable name="initial_rpm" valueReference="171" description="Engine speed at the start (rigid-body motion at kinematically consistent speeds)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="rpm" start="1000"/>
+    </ScalarVariable>
+    <ScalarVariable name="initial_angle" valueReference="172" description="Angle of the input node (the crank angle) at the start; every other angle follows from the quasi-static deflection relative to it" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="rad" displayUnit="deg" start="0"/>
     </ScalarVariable>
   </ModelVariables>
   <ModelStructure>

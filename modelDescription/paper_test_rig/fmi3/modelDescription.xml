@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="3.0" modelName="paper_test_rig" instantiationToken="{b3bb4f47-0dba-aa56-d957-31f5768daba9}" description="Paper test rig (fig. 10): exciter, flywheel, clutch, three-shaft five-speed gearbox in 4th, drive shaft, wheel inertia, mechanical low-pass filter" generationTool="Driveline fmu-build 0.1.0" variableNamingConvention="structured">
+<fmiModelDescription fmiVersion="3.0" modelName="paper_test_rig" instantiationToken="{5fa4a5e0-1d5b-299b-c5d2-7131b77188d6}" description="Paper test rig (fig. 10): exciter, flywheel, clutch, three-shaft five-speed gearbox in 4th, drive shaft, wheel inertia, mechanical low-pass filter" generationTool="Driveline fmu-build 0.1.0" variableNamingConvention="structured">
   <CoSimulation modelIdentifier="Driveline" canHandleVariableCommunicationStepSize="true" canGetAndSetFMUState="true" canSerializeFMUState="true" providesDirectionalDerivatives="false" providesAdjointDerivatives="false" canBeInstantiatedOnlyOncePerProcess="false" maxOutputDerivativeOrder="0" hasEventMode="false" providesIntermediateUpdate="false" canReturnEarlyAfterIntermediateUpdate="false"/>
   <UnitDefinitions>
     <Unit name="s">
@@ -228,6 +228,7 @@
     <Int32 name="solver.modes" valueReference="169" description="Number of retained modes (pseudo-modal solver)" causality="parameter" variability="fixed" initial="exact" start="20"/>
     <Float64 name="solver.step" valueReference="170" description="Internal integration step (the last of a communication step that is not a multiple of it is shortened)" causality="parameter" variability="fixed" initial="exact" unit="s" start="0.0001"/>
     <Float64 name="initial_rpm" valueReference="171" description="Engine speed at the start (rigid-body motion at kinematically consistent speeds)" causality="parameter" variability="fixed" initial="exact" unit="rpm" start="1000"/>
+    <Float64 name="initial_angle" valueReference="172" description="Angle of the input node (the crank angle) at the start; every other angle follows from the quasi-static deflection relative to it" causality="parameter" variability="fixed" initial="exact" unit="rad" displayUnit="deg" start="0"/>
   </ModelVariables>
   <ModelStructure>
     <Output valueReference="2" dependencies=""/>
