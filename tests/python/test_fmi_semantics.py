@@ -15,6 +15,8 @@ from fmpy.fmi1 import FMICallException
 from helpers import Fmu3, instance
 
 SPEEDS = ["flywheel.speed", "clutch_hub.speed", "wheel_left.speed", "vehicle.velocity"]
+# 16 units of the rounding of a 1.3 rad angle through the held clutch's 2e8 N·m/rad.
+HELD_CLUTCH_TORQUE_ROUNDING = 16 * 2.2e-16 * 1.3 * 2e8
 
 
 def test_outputs_do_not_depend_on_the_input_directly(fmu):
@@ -222,7 +224,12 @@ def test_a_null_log_category_is_refused_by_index(fmu):
 def test_the_crank_starts_at_the_initial_angle(fmu, torque):
     """At t = 0 the input node's angle is `initial_angle` whatever the torque deflects (the
     crank angle's reference for an engine model); the deflections relative to it do not depend
-    on it: the speeds and the clutch torque are the same at either angle."""
+    on it: the speeds and the clutch torque are the same at either angle.
+
+    At 0 N·m the clutch damper is held in its preload band: a spring of 1e4 times its stiffest
+    stage (2e8 N·m/rad), whose deflection is a difference of angles near 1.3 rad. A unit of
+    their rounding (2.2e-16 · 1.3 rad) is 6e-8 N·m of its torque: the torques agree to 16 such
+    units (9e-7 N·m), the speeds to 1e-9."""
     readings = []
     for angle in (0.0, 1.3):
         inst = instance(fmu)
@@ -231,4 +238,6 @@ def test_the_crank_starts_at_the_initial_angle(fmu, torque):
         assert abs(crank - angle) <= 1e-12, (torque, angle, crank)
         readings.append(inst.get("clutch.torque", *SPEEDS))
         inst.close()
-    assert np.allclose(readings[0], readings[1], rtol=1e-9, atol=1e-9), readings
+    (torque0, *speeds0), (torque1, *speeds1) = readings
+    assert abs(torque0 - torque1) <= HELD_CLUTCH_TORQUE_ROUNDING, readings
+    assert np.allclose(speeds0, speeds1, rtol=1e-9, atol=1e-9), readings
