@@ -1,9 +1,7 @@
 //! FFT helpers and the analytic signal (Hilbert transform).
 
 use super::error::SignalError;
-use realfft::RealFftPlanner;
-use realfft::num_complex::Complex;
-use rustfft::FftPlanner;
+use driveline_fft::Complex;
 
 /// The smallest n' >= n of the form 2^a 3^b 5^c, a length that the FFT handles fastest.
 pub(crate) fn fast_length(n: usize) -> usize {
@@ -39,7 +37,7 @@ pub fn analytic_signal(x: &[f64]) -> Result<Vec<Complex<f64>>, SignalError> {
         return Err(SignalError::NotFinite { index });
     }
     let n = x.len();
-    let forward = RealFftPlanner::<f64>::new().plan_fft_forward(n);
+    let forward = driveline_fft::real_forward(n);
     let mut input = x.to_vec();
     let mut half = forward.make_output_vec();
     forward
@@ -51,7 +49,7 @@ pub fn analytic_signal(x: &[f64]) -> Result<Vec<Complex<f64>>, SignalError> {
         let weight = if k == 0 || 2 * k == n { 1.0 } else { 2.0 };
         z[k] = value * (weight * scale);
     }
-    FftPlanner::<f64>::new().plan_fft_inverse(n).process(&mut z);
+    driveline_fft::complex_inverse(n).process(&mut z);
     Ok(z)
 }
 

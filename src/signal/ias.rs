@@ -27,9 +27,7 @@
 use super::error::SignalError;
 use super::hilbert::fast_length;
 use super::history::check_samples;
-use realfft::RealFftPlanner;
-use realfft::num_complex::Complex;
-use rustfft::FftPlanner;
+use driveline_fft::Complex;
 use std::f64::consts::PI;
 
 /// Fewest samples [`demodulate`] accepts.
@@ -211,9 +209,7 @@ fn band_weight(f: f64, low: f64, high: f64, ramp: f64) -> f64 {
 fn lowpass_central_difference(x: &[f64], h: f64, cutoff: f64) -> Vec<f64> {
     let n = x.len();
     let len = fast_length(2 * n);
-    let mut planner = RealFftPlanner::<f64>::new();
-    let forward = planner.plan_fft_forward(len);
-    let inverse = planner.plan_fft_inverse(len);
+    let (forward, inverse) = driveline_fft::real_pair(len);
     let mut buffer = forward.make_input_vec();
     buffer[..n].copy_from_slice(x);
     for (b, v) in buffer[n..2 * n].iter_mut().zip(x.iter().rev()) {
@@ -269,7 +265,7 @@ pub fn demodulate(time: &[f64], voltage: &[f64], options: &IasOptions) -> Result
 
     // One real FFT of the zero-padded record.
     let big_n = fast_length(n + (n / 32).max(256));
-    let forward = RealFftPlanner::<f64>::new().plan_fft_forward(big_n);
+    let forward = driveline_fft::real_forward(big_n);
     let mut buffer = forward.make_input_vec();
     buffer[..n].copy_from_slice(voltage);
     let mut spectrum = forward.make_output_vec();
@@ -317,9 +313,7 @@ pub fn demodulate(time: &[f64], voltage: &[f64], options: &IasOptions) -> Result
         base[(k + m - k_c) % m] = value * (weight * scale);
     }
     drop(spectrum);
-    FftPlanner::<f64>::new()
-        .plan_fft_inverse(m)
-        .process(&mut base);
+    driveline_fft::complex_inverse(m).process(&mut base);
 
     // Baseband sample j is at time[0] + j h; keep those in [trim / 2, end - trim / 2] for the
     // instantaneous frequency, output those in [trim, end - trim].

@@ -3,7 +3,6 @@
 
 use super::error::SignalError;
 use super::history::AngleHistory;
-use realfft::RealFftPlanner;
 use std::f64::consts::PI;
 
 /// Window applied to each block before its FFT.
@@ -166,7 +165,7 @@ pub fn order_track(
         Window::Rectangular => vec![1.0; block],
     };
     let gain = 2.0 / window.iter().sum::<f64>();
-    let fft = RealFftPlanner::<f64>::new().plan_fft_forward(block);
+    let fft = driveline_fft::real_forward(block);
     let mut input = fft.make_input_vec();
     let mut spectrum = fft.make_output_vec();
     let mut blocks = Vec::with_capacity(count);
