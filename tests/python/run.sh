@@ -10,6 +10,11 @@ fi
 "$venv/bin/pip" install -q -r "$here/requirements.txt"
 # cargo-zigbuild (with ziglang) from the venv builds the FMU binaries against glibc 2.17.
 export PATH="$venv/bin:$PATH"
-(cd "$root" && cargo build --release --bin driveline && cargo run --release -p fmu-build)
+# The CLI and fmu-build as the Rust tests build them: the dev-dependencies add features to
+# the libraries the driveline crate uses, so a plain `cargo build` would compile it again
+# (after tests/run-all.sh's `cargo test --release --workspace` this is up to date). fmu-build
+# then builds the FMU library for glibc 2.17 (its own target, the crate without the tests'
+# features).
+(cd "$root" && cargo test --release --workspace --no-run && "$root/target/release/fmu-build")
 cd "$here"
 exec "$venv/bin/python" -m pytest -q "$@"
