@@ -228,8 +228,8 @@ def test_the_crank_starts_at_the_initial_angle(fmu, torque):
 
     At 0 N·m the clutch damper is held in its preload band: a spring of 1e4 times its stiffest
     stage (2e8 N·m/rad), whose deflection is a difference of angles near 1.3 rad. A unit of
-    their rounding (2.2e-16 · 1.3 rad) is 6e-8 N·m of its torque: the torques agree to 16 such
-    units (9e-7 N·m), the speeds to 1e-9."""
+    their rounding (2.2e-16 · 1.3 rad) is 6e-8 N·m of its torque: held, the torques agree to 16
+    such units (9e-7 N·m); off the band (80 and -50 N·m), to 1e-9 as the speeds."""
     readings = []
     for angle in (0.0, 1.3):
         inst = instance(fmu)
@@ -237,7 +237,13 @@ def test_the_crank_starts_at_the_initial_angle(fmu, torque):
         (crank,) = inst.get("flywheel.angle")
         assert abs(crank - angle) <= 1e-12, (torque, angle, crank)
         readings.append(inst.get("clutch.torque", *SPEEDS))
+        preload_drive, preload_coast = inst.get("clutch.preload_drive", "clutch.preload_coast")
         inst.close()
     (torque0, *speeds0), (torque1, *speeds1) = readings
-    assert abs(torque0 - torque1) <= HELD_CLUTCH_TORQUE_ROUNDING, readings
-    assert np.allclose(speeds0, speeds1, rtol=1e-9, atol=1e-9), readings
+    held = -preload_coast < torque0 < preload_drive
+    assert held == (torque == 0.0), (torque, torque0)
+    if held:
+        assert abs(torque0 - torque1) <= HELD_CLUTCH_TORQUE_ROUNDING, readings
+        assert np.allclose(speeds0, speeds1, rtol=1e-9, atol=1e-9), readings
+    else:
+        assert np.allclose(readings[0], readings[1], rtol=1e-9, atol=1e-9), readings
