@@ -2,39 +2,69 @@
 //! Driveline and Engine FMUs from Rust and couple them (the main job and the import tests),
 //! with input and output derivatives, independently of the library's own Rust API. The only
 //! `unsafe` of the packager lives here.
+//!
+//! rust-fmi's `fmi` crate (0.8) is not used: its FMI 2 co-simulation instance offers neither
+//! `fmi2SetRealInputDerivatives` nor `fmi2GetRealOutputDerivatives` and keeps its binding
+//! private, and the coupling of the engine and the driveline needs both; its fmi-sys also
+//! needs libclang to build. The function types are the header's, on the types of
+//! [`driveline::fmi::headers`], and with the feature `standard-headers` the compiler checks
+//! them against fmi-sys's bindings of `fmi2FunctionTypes.h`.
 
-use std::ffi::{CString, c_char, c_int, c_uint, c_void};
+use driveline::fmi::headers::{
+    fmi2Boolean, fmi2CallbackFunctions, fmi2Component, fmi2Integer, fmi2Status, fmi2String,
+    fmi2Type, fmi2ValueReference,
+};
+use std::ffi::CString;
 use std::path::Path;
 
 type Instantiate = unsafe extern "C" fn(
-    *const c_char,
-    c_int,
-    *const c_char,
-    *const c_char,
-    *const Callbacks,
-    c_int,
-    c_int,
-) -> *mut c_void;
-type Simple = unsafe extern "C" fn(*mut c_void) -> c_int;
-type Setup = unsafe extern "C" fn(*mut c_void, c_int, f64, f64, c_int, f64) -> c_int;
-type GetReal = unsafe extern "C" fn(*mut c_void, *const c_uint, usize, *mut f64) -> c_int;
-type SetReal = unsafe extern "C" fn(*mut c_void, *const c_uint, usize, *const f64) -> c_int;
-type DoStep = unsafe extern "C" fn(*mut c_void, f64, f64, c_int) -> c_int;
-type SetDerivatives =
-    unsafe extern "C" fn(*mut c_void, *const c_uint, usize, *const c_int, *const f64) -> c_int;
-type GetDerivatives =
-    unsafe extern "C" fn(*mut c_void, *const c_uint, usize, *const c_int, *mut f64) -> c_int;
-type Free = unsafe extern "C" fn(*mut c_void);
+    fmi2String,
+    fmi2Type,
+    fmi2String,
+    fmi2String,
+    *const fmi2CallbackFunctions,
+    fmi2Boolean,
+    fmi2Boolean,
+) -> fmi2Component;
+type Simple = unsafe extern "C" fn(fmi2Component) -> fmi2Status;
+type Setup =
+    unsafe extern "C" fn(fmi2Component, fmi2Boolean, f64, f64, fmi2Boolean, f64) -> fmi2Status;
+type GetReal =
+    unsafe extern "C" fn(fmi2Component, *const fmi2ValueReference, usize, *mut f64) -> fmi2Status;
+type SetReal =
+    unsafe extern "C" fn(fmi2Component, *const fmi2ValueReference, usize, *const f64) -> fmi2Status;
+type DoStep = unsafe extern "C" fn(fmi2Component, f64, f64, fmi2Boolean) -> fmi2Status;
+type SetDerivatives = unsafe extern "C" fn(
+    fmi2Component,
+    *const fmi2ValueReference,
+    usize,
+    *const fmi2Integer,
+    *const f64,
+) -> fmi2Status;
+type GetDerivatives = unsafe extern "C" fn(
+    fmi2Component,
+    *const fmi2ValueReference,
+    usize,
+    *const fmi2Integer,
+    *mut f64,
+) -> fmi2Status;
+type Free = unsafe extern "C" fn(fmi2Component);
 
-/// `fmi2CallbackFunctions`; the FMU accepts a null logger.
-#[repr(C)]
-struct Callbacks {
-    logger: *const c_void,
-    allocate: *const c_void,
-    free: *const c_void,
-    step_finished: *const c_void,
-    env: *mut c_void,
-}
+/// Each function type is the one `fmi2FunctionTypes.h` declares for the function it is read as.
+#[cfg(feature = "standard-headers")]
+const _: () = {
+    use fmi_sys::fmi2::*;
+    let _: fn(Option<Instantiate>) -> fmi2InstantiateTYPE = |f| f;
+    let _: fn(Option<Setup>) -> fmi2SetupExperimentTYPE = |f| f;
+    let _: fn(Option<Simple>) -> fmi2EnterInitializationModeTYPE = |f| f;
+    let _: fn(Option<Simple>) -> fmi2ExitInitializationModeTYPE = |f| f;
+    let _: fn(Option<GetReal>) -> fmi2GetRealTYPE = |f| f;
+    let _: fn(Option<SetReal>) -> fmi2SetRealTYPE = |f| f;
+    let _: fn(Option<DoStep>) -> fmi2DoStepTYPE = |f| f;
+    let _: fn(Option<SetDerivatives>) -> fmi2SetRealInputDerivativesTYPE = |f| f;
+    let _: fn(Option<GetDerivatives>) -> fmi2GetRealOutputDerivativesTYPE = |f| f;
+    let _: fn(Option<Free>) -> fmi2FreeInstanceTYPE = |f| f;
+};
 
 /// A failed FMI call: the function and the status it returned.
 #[derive(Debug, thiserror::Error)]
@@ -54,13 +84,13 @@ pub enum ImportError {
         /// FMI function.
         function: &'static str,
         /// Its fmi2Status.
-        status: i32,
+        status: fmi2Status,
     },
 }
 
 /// One instance of an unpacked FMI 2 co-simulation FMU, in initialization or step mode.
 pub struct Fmu2 {
-    instance: *mut c_void,
+    instance: fmi2Component,
     get: GetReal,
     set: SetReal,
     step: DoStep,
@@ -74,7 +104,7 @@ pub struct Fmu2 {
 }
 
 /// fmi2OK and fmi2Warning (the FMU has logged a remark, the call succeeded) are success.
-fn check(function: &'static str, status: c_int) -> Result<(), ImportError> {
+fn check(function: &'static str, status: fmi2Status) -> Result<(), ImportError> {
     match status {
         0 | 1 => Ok(()),
         status => Err(ImportError::Status { function, status }),
@@ -108,12 +138,12 @@ impl Fmu2 {
                 *lib.get::<GetDerivatives>(b"fmi2GetRealOutputDerivatives")?,
             )
         };
-        let callbacks = Callbacks {
-            logger: std::ptr::null(),
-            allocate: std::ptr::null(),
-            free: std::ptr::null(),
-            step_finished: std::ptr::null(),
-            env: std::ptr::null_mut(),
+        let callbacks = fmi2CallbackFunctions {
+            logger: None,
+            allocateMemory: None,
+            freeMemory: None,
+            stepFinished: None,
+            componentEnvironment: std::ptr::null_mut(),
         };
         let uri = CString::new(format!("file://{}/resources", dir.display()))?;
         let name = CString::new("rust-import")?;

@@ -2,28 +2,18 @@
 //! error, model exchange). Each checks its arguments and hands on to [`Slave`] through
 //! [`guard`].
 
+use super::headers::{
+    fmi2Boolean as Fmi2Boolean, fmi2CallbackFunctions as CallbackFunctions,
+    fmi2Component as Component, fmi2EventInfo, fmi2Integer, fmi2Status as Fmi2Status,
+    fmi2StatusKind as StatusKind, fmi2Type, fmi2ValueReference as Vr,
+};
 use super::unit::{SlaveError, Status};
 use super::variables::VarType;
 use super::{
-    Call, Fmi2Logger, Instance, Logger, Phase, c_str, category_names, fmu_state, guard,
-    instantiate_slave, log_without_instance, null_argument, path_from_file_uri, slice, slice_mut,
+    Call, Instance, Logger, Phase, c_str, category_names, fmu_state, guard, instantiate_slave,
+    log_without_instance, null_argument, path_from_file_uri, slice, slice_mut,
 };
-use std::ffi::{c_char, c_int, c_uint, c_void};
-
-type Component = *mut c_void;
-type Fmi2Status = c_int;
-type Fmi2Boolean = c_int;
-type Vr = c_uint;
-
-/// `fmi2CallbackFunctions`.
-#[repr(C)]
-pub struct CallbackFunctions {
-    logger: Option<Fmi2Logger>,
-    allocate_memory: Option<unsafe extern "C" fn(usize, usize) -> *mut c_void>,
-    free_memory: Option<unsafe extern "C" fn(*mut c_void)>,
-    step_finished: Option<unsafe extern "C" fn(*mut c_void, c_int)>,
-    component_environment: *mut c_void,
-}
+use std::ffi::{c_char, c_void};
 
 fn st(s: Status) -> Fmi2Status {
     s as Fmi2Status
@@ -61,7 +51,7 @@ pub extern "C" fn fmi2GetVersion() -> *const c_char {
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi2Instantiate(
     instance_name: *const c_char,
-    fmu_type: c_int,
+    fmu_type: fmi2Type,
     guid: *const c_char,
     resource_location: *const c_char,
     functions: *const CallbackFunctions,
@@ -73,7 +63,7 @@ pub unsafe extern "C" fn fmi2Instantiate(
             return std::ptr::null_mut();
         }
         // SAFETY: non-null and valid by the contract; the two fields are copied out now.
-        let (cb, env) = unsafe { ((*functions).logger, (*functions).component_environment) };
+        let (cb, env) = unsafe { ((*functions).logger, (*functions).componentEnvironment) };
         let logger = Logger::Fmi2(cb, env);
         // SAFETY: NUL-terminated or null by the contract.
         let name = unsafe { c_str(instance_name) }
@@ -229,7 +219,7 @@ pub unsafe extern "C" fn fmi2GetInteger(
     c: Component,
     vr: *const Vr,
     nvr: usize,
-    value: *mut c_int,
+    value: *mut fmi2Integer,
 ) -> Fmi2Status {
     with(c, Call::GetValues, "fmi2GetInteger", |i| {
         // SAFETY: `nvr` elements by the contract.
@@ -239,7 +229,7 @@ pub unsafe extern "C" fn fmi2GetInteger(
         let mut tmp = vec![0.0; nvr];
         i.slave.get(vrs, &mut tmp, VarType::Integer)?;
         for (o, t) in out.iter_mut().zip(tmp) {
-            *o = t as c_int;
+            *o = t as fmi2Integer;
         }
         Ok(Status::Ok)
     })
@@ -315,7 +305,7 @@ pub unsafe extern "C" fn fmi2SetRealInputDerivatives(
     c: Component,
     vr: *const Vr,
     nvr: usize,
-    order: *const c_int,
+    order: *const fmi2Integer,
     value: *const f64,
 ) -> Fmi2Status {
     with(c, Call::SetValues, "fmi2SetRealInputDerivatives", |i| {
@@ -339,7 +329,7 @@ pub unsafe extern "C" fn fmi2SetInteger(
     c: Component,
     vr: *const Vr,
     nvr: usize,
-    value: *const c_int,
+    value: *const fmi2Integer,
 ) -> Fmi2Status {
     with(c, Call::SetValues, "fmi2SetInteger", |i| {
         // SAFETY: `nvr` elements by the contract.
@@ -496,7 +486,7 @@ pub extern "C" fn fmi2DoStep(
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi2GetRealStatus(
     c: Component,
-    kind: c_int,
+    kind: StatusKind,
     value: *mut f64,
 ) -> Fmi2Status {
     with(c, Call::GetStatus, "fmi2GetRealStatus", |i| {
@@ -520,7 +510,7 @@ pub unsafe extern "C" fn fmi2GetRealStatus(
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi2GetBooleanStatus(
     c: Component,
-    kind: c_int,
+    kind: StatusKind,
     value: *mut Fmi2Boolean,
 ) -> Fmi2Status {
     with(c, Call::GetStatus, "fmi2GetBooleanStatus", |i| {
@@ -558,7 +548,7 @@ macro_rules! no_status {
     ($name:ident, $why:literal, $ty:ty) => {
         #[doc = concat!("`", stringify!($name), "`: ", $why, "; returns Discard.")]
         #[unsafe(no_mangle)]
-        pub extern "C" fn $name(c: Component, kind: c_int, value: $ty) -> Fmi2Status {
+        pub extern "C" fn $name(c: Component, kind: StatusKind, value: $ty) -> Fmi2Status {
             let _ = value;
             with(c, Call::GetStatus, stringify!($name), |_| {
                 Err(SlaveError::StatusUnavailable(format!(
@@ -573,12 +563,12 @@ macro_rules! no_status {
 no_status!(
     fmi2GetStatus,
     "fmi2DoStep never returns fmi2Pending",
-    *mut c_int
+    *mut Fmi2Status
 );
 no_status!(
     fmi2GetIntegerStatus,
     "no Integer status is defined",
-    *mut c_int
+    *mut fmi2Integer
 );
 no_status!(
     fmi2GetStringStatus,
@@ -586,7 +576,7 @@ no_status!(
     *mut *const c_char
 );
 unsupported!(fmi2EnterEventMode, "co-simulation only, no model exchange");
-unsupported!(fmi2NewDiscreteStates, "co-simulation only, no model exchange", a: *mut c_void);
+unsupported!(fmi2NewDiscreteStates, "co-simulation only, no model exchange", a: *mut fmi2EventInfo);
 unsupported!(
     fmi2EnterContinuousTimeMode,
     "co-simulation only, no model exchange"
@@ -609,7 +599,7 @@ pub unsafe extern "C" fn fmi2GetRealOutputDerivatives(
     c: Component,
     vr: *const Vr,
     nvr: usize,
-    order: *const c_int,
+    order: *const fmi2Integer,
     value: *mut f64,
 ) -> Fmi2Status {
     with(c, Call::GetValues, "fmi2GetRealOutputDerivatives", |i| {
@@ -623,3 +613,54 @@ pub unsafe extern "C" fn fmi2GetRealOutputDerivatives(
         Ok(Status::Ok)
     })
 }
+
+/// Every export has the type that the standard's header gives it (`fmi2FunctionTypes.h`, as
+/// fmi-sys binds it): a signature that departs from the standard does not compile.
+#[cfg(feature = "standard-headers")]
+const _: () = {
+    use super::headers::*;
+    let _: fmi2CancelStepTYPE = Some(fmi2CancelStep);
+    let _: fmi2CompletedIntegratorStepTYPE = Some(fmi2CompletedIntegratorStep);
+    let _: fmi2DeSerializeFMUstateTYPE = Some(fmi2DeSerializeFMUstate);
+    let _: fmi2DoStepTYPE = Some(fmi2DoStep);
+    let _: fmi2EnterContinuousTimeModeTYPE = Some(fmi2EnterContinuousTimeMode);
+    let _: fmi2EnterEventModeTYPE = Some(fmi2EnterEventMode);
+    let _: fmi2EnterInitializationModeTYPE = Some(fmi2EnterInitializationMode);
+    let _: fmi2ExitInitializationModeTYPE = Some(fmi2ExitInitializationMode);
+    let _: fmi2FreeFMUstateTYPE = Some(fmi2FreeFMUstate);
+    let _: fmi2FreeInstanceTYPE = Some(fmi2FreeInstance);
+    let _: fmi2GetBooleanTYPE = Some(fmi2GetBoolean);
+    let _: fmi2GetBooleanStatusTYPE = Some(fmi2GetBooleanStatus);
+    let _: fmi2GetContinuousStatesTYPE = Some(fmi2GetContinuousStates);
+    let _: fmi2GetDerivativesTYPE = Some(fmi2GetDerivatives);
+    let _: fmi2GetDirectionalDerivativeTYPE = Some(fmi2GetDirectionalDerivative);
+    let _: fmi2GetEventIndicatorsTYPE = Some(fmi2GetEventIndicators);
+    let _: fmi2GetFMUstateTYPE = Some(fmi2GetFMUstate);
+    let _: fmi2GetIntegerTYPE = Some(fmi2GetInteger);
+    let _: fmi2GetIntegerStatusTYPE = Some(fmi2GetIntegerStatus);
+    let _: fmi2GetNominalsOfContinuousStatesTYPE = Some(fmi2GetNominalsOfContinuousStates);
+    let _: fmi2GetRealTYPE = Some(fmi2GetReal);
+    let _: fmi2GetRealOutputDerivativesTYPE = Some(fmi2GetRealOutputDerivatives);
+    let _: fmi2GetRealStatusTYPE = Some(fmi2GetRealStatus);
+    let _: fmi2GetStatusTYPE = Some(fmi2GetStatus);
+    let _: fmi2GetStringTYPE = Some(fmi2GetString);
+    let _: fmi2GetStringStatusTYPE = Some(fmi2GetStringStatus);
+    let _: fmi2GetTypesPlatformTYPE = Some(fmi2GetTypesPlatform);
+    let _: fmi2GetVersionTYPE = Some(fmi2GetVersion);
+    let _: fmi2InstantiateTYPE = Some(fmi2Instantiate);
+    let _: fmi2NewDiscreteStatesTYPE = Some(fmi2NewDiscreteStates);
+    let _: fmi2ResetTYPE = Some(fmi2Reset);
+    let _: fmi2SerializeFMUstateTYPE = Some(fmi2SerializeFMUstate);
+    let _: fmi2SerializedFMUstateSizeTYPE = Some(fmi2SerializedFMUstateSize);
+    let _: fmi2SetBooleanTYPE = Some(fmi2SetBoolean);
+    let _: fmi2SetContinuousStatesTYPE = Some(fmi2SetContinuousStates);
+    let _: fmi2SetDebugLoggingTYPE = Some(fmi2SetDebugLogging);
+    let _: fmi2SetFMUstateTYPE = Some(fmi2SetFMUstate);
+    let _: fmi2SetIntegerTYPE = Some(fmi2SetInteger);
+    let _: fmi2SetRealTYPE = Some(fmi2SetReal);
+    let _: fmi2SetRealInputDerivativesTYPE = Some(fmi2SetRealInputDerivatives);
+    let _: fmi2SetStringTYPE = Some(fmi2SetString);
+    let _: fmi2SetTimeTYPE = Some(fmi2SetTime);
+    let _: fmi2SetupExperimentTYPE = Some(fmi2SetupExperiment);
+    let _: fmi2TerminateTYPE = Some(fmi2Terminate);
+};

@@ -3,18 +3,20 @@
 //! function checks its arguments and hands on to [`Slave`](super::slave::Slave) through
 //! [`guard`].
 
+use super::headers::{
+    fmi3ClockUpdateCallback, fmi3DependencyKind, fmi3Instance as Inst,
+    fmi3IntermediateUpdateCallback, fmi3IntervalQualifier, fmi3LockPreemptionCallback,
+    fmi3LogMessageCallback, fmi3Status as Fmi3Status, fmi3UnlockPreemptionCallback,
+    fmi3ValueReference as Vr,
+};
 use super::unit::{SlaveError, Status};
 use super::variables::VarType;
 use super::{
-    Call, Fmi3Logger, Instance, Logger, Phase, c_str, category_names, fmu_state, guard,
-    instantiate_slave, log_without_instance, null_argument, slice, slice_mut,
+    Call, Instance, Logger, Phase, c_str, category_names, fmu_state, guard, instantiate_slave,
+    log_without_instance, null_argument, slice, slice_mut,
 };
-use std::ffi::{c_char, c_int, c_uint, c_void};
+use std::ffi::{c_char, c_void};
 use std::path::PathBuf;
-
-type Inst = *mut c_void;
-type Fmi3Status = c_int;
-type Vr = c_uint;
 
 fn with(
     c: Inst,
@@ -59,8 +61,8 @@ pub unsafe extern "C" fn fmi3InstantiateCoSimulation(
     _required_intermediate: *const Vr,
     _n_required_intermediate: usize,
     environment: *mut c_void,
-    log_message: Option<Fmi3Logger>,
-    _intermediate_update: *mut c_void,
+    log_message: fmi3LogMessageCallback,
+    _intermediate_update: fmi3IntermediateUpdateCallback,
 ) -> Inst {
     let result = std::panic::catch_unwind(|| {
         let logger = Logger::Fmi3(log_message, environment);
@@ -119,7 +121,7 @@ pub unsafe extern "C" fn fmi3InstantiateModelExchange(
     _visible: bool,
     logging_on: bool,
     environment: *mut c_void,
-    log_message: Option<Fmi3Logger>,
+    log_message: fmi3LogMessageCallback,
 ) -> Inst {
     // SAFETY: NUL-terminated or null.
     let name = unsafe { c_str(instance_name) }.unwrap_or("Driveline");
@@ -145,10 +147,10 @@ pub unsafe extern "C" fn fmi3InstantiateScheduledExecution(
     _visible: bool,
     logging_on: bool,
     environment: *mut c_void,
-    log_message: Option<Fmi3Logger>,
-    _clock_update: *mut c_void,
-    _lock: *mut c_void,
-    _unlock: *mut c_void,
+    log_message: fmi3LogMessageCallback,
+    _clock_update: fmi3ClockUpdateCallback,
+    _lock: fmi3LockPreemptionCallback,
+    _unlock: fmi3UnlockPreemptionCallback,
 ) -> Inst {
     // SAFETY: NUL-terminated or null.
     let name = unsafe { c_str(instance_name) }.unwrap_or("Driveline");
@@ -527,13 +529,13 @@ macro_rules! unsupported {
 
 unsupported!(fmi3EnterEventMode, "hasEventMode is false");
 unsupported!(fmi3GetNumberOfVariableDependencies, "no variable dependencies are provided", a: Vr, b: *mut usize);
-unsupported!(fmi3GetVariableDependencies, "no variable dependencies are provided", a: Vr, b: *mut usize, d: *mut Vr, e: *mut usize, f: *mut c_int, g: usize);
+unsupported!(fmi3GetVariableDependencies, "no variable dependencies are provided", a: Vr, b: *mut usize, d: *mut Vr, e: *mut usize, f: *mut fmi3DependencyKind, g: usize);
 unsupported!(fmi3GetDirectionalDerivative, "providesDirectionalDerivatives is false", a: *const Vr, b: usize, d: *const Vr, e: usize, f: *const f64, g: usize, k: *mut f64, l: usize);
 unsupported!(fmi3GetAdjointDerivative, "providesAdjointDerivatives is false", a: *const Vr, b: usize, d: *const Vr, e: usize, f: *const f64, g: usize, k: *mut f64, l: usize);
 unsupported!(fmi3EnterConfigurationMode, "no structural parameters");
 unsupported!(fmi3ExitConfigurationMode, "no structural parameters");
-unsupported!(fmi3GetIntervalDecimal, "no clocks", a: *const Vr, b: usize, d: *mut f64, e: *mut c_int);
-unsupported!(fmi3GetIntervalFraction, "no clocks", a: *const Vr, b: usize, d: *mut u64, e: *mut u64, f: *mut c_int);
+unsupported!(fmi3GetIntervalDecimal, "no clocks", a: *const Vr, b: usize, d: *mut f64, e: *mut fmi3IntervalQualifier);
+unsupported!(fmi3GetIntervalFraction, "no clocks", a: *const Vr, b: usize, d: *mut u64, e: *mut u64, f: *mut fmi3IntervalQualifier);
 unsupported!(fmi3GetShiftDecimal, "no clocks", a: *const Vr, b: usize, d: *mut f64);
 unsupported!(fmi3GetShiftFraction, "no clocks", a: *const Vr, b: usize, d: *mut u64, e: *mut u64);
 unsupported!(fmi3SetIntervalDecimal, "no clocks", a: *const Vr, b: usize, d: *const f64);
@@ -586,3 +588,85 @@ pub unsafe extern "C" fn fmi3GetOutputDerivatives(
         Ok(Status::Ok)
     })
 }
+
+/// Every export has the type that the standard's header gives it (`fmi3FunctionTypes.h`, as
+/// fmi-sys binds it): a signature that departs from the standard does not compile.
+#[cfg(feature = "standard-headers")]
+const _: () = {
+    use super::headers::*;
+    let _: fmi3ActivateModelPartitionTYPE = Some(fmi3ActivateModelPartition);
+    let _: fmi3CompletedIntegratorStepTYPE = Some(fmi3CompletedIntegratorStep);
+    let _: fmi3DeserializeFMUStateTYPE = Some(fmi3DeserializeFMUState);
+    let _: fmi3DoStepTYPE = Some(fmi3DoStep);
+    let _: fmi3EnterConfigurationModeTYPE = Some(fmi3EnterConfigurationMode);
+    let _: fmi3EnterContinuousTimeModeTYPE = Some(fmi3EnterContinuousTimeMode);
+    let _: fmi3EnterEventModeTYPE = Some(fmi3EnterEventMode);
+    let _: fmi3EnterInitializationModeTYPE = Some(fmi3EnterInitializationMode);
+    let _: fmi3EnterStepModeTYPE = Some(fmi3EnterStepMode);
+    let _: fmi3EvaluateDiscreteStatesTYPE = Some(fmi3EvaluateDiscreteStates);
+    let _: fmi3ExitConfigurationModeTYPE = Some(fmi3ExitConfigurationMode);
+    let _: fmi3ExitInitializationModeTYPE = Some(fmi3ExitInitializationMode);
+    let _: fmi3FreeFMUStateTYPE = Some(fmi3FreeFMUState);
+    let _: fmi3FreeInstanceTYPE = Some(fmi3FreeInstance);
+    let _: fmi3GetAdjointDerivativeTYPE = Some(fmi3GetAdjointDerivative);
+    let _: fmi3GetBinaryTYPE = Some(fmi3GetBinary);
+    let _: fmi3GetBooleanTYPE = Some(fmi3GetBoolean);
+    let _: fmi3GetClockTYPE = Some(fmi3GetClock);
+    let _: fmi3GetContinuousStateDerivativesTYPE = Some(fmi3GetContinuousStateDerivatives);
+    let _: fmi3GetContinuousStatesTYPE = Some(fmi3GetContinuousStates);
+    let _: fmi3GetDirectionalDerivativeTYPE = Some(fmi3GetDirectionalDerivative);
+    let _: fmi3GetEventIndicatorsTYPE = Some(fmi3GetEventIndicators);
+    let _: fmi3GetFMUStateTYPE = Some(fmi3GetFMUState);
+    let _: fmi3GetFloat32TYPE = Some(fmi3GetFloat32);
+    let _: fmi3GetFloat64TYPE = Some(fmi3GetFloat64);
+    let _: fmi3GetInt16TYPE = Some(fmi3GetInt16);
+    let _: fmi3GetInt32TYPE = Some(fmi3GetInt32);
+    let _: fmi3GetInt64TYPE = Some(fmi3GetInt64);
+    let _: fmi3GetInt8TYPE = Some(fmi3GetInt8);
+    let _: fmi3GetIntervalDecimalTYPE = Some(fmi3GetIntervalDecimal);
+    let _: fmi3GetIntervalFractionTYPE = Some(fmi3GetIntervalFraction);
+    let _: fmi3GetNominalsOfContinuousStatesTYPE = Some(fmi3GetNominalsOfContinuousStates);
+    let _: fmi3GetNumberOfContinuousStatesTYPE = Some(fmi3GetNumberOfContinuousStates);
+    let _: fmi3GetNumberOfEventIndicatorsTYPE = Some(fmi3GetNumberOfEventIndicators);
+    let _: fmi3GetNumberOfVariableDependenciesTYPE = Some(fmi3GetNumberOfVariableDependencies);
+    let _: fmi3GetOutputDerivativesTYPE = Some(fmi3GetOutputDerivatives);
+    let _: fmi3GetShiftDecimalTYPE = Some(fmi3GetShiftDecimal);
+    let _: fmi3GetShiftFractionTYPE = Some(fmi3GetShiftFraction);
+    let _: fmi3GetStringTYPE = Some(fmi3GetString);
+    let _: fmi3GetUInt16TYPE = Some(fmi3GetUInt16);
+    let _: fmi3GetUInt32TYPE = Some(fmi3GetUInt32);
+    let _: fmi3GetUInt64TYPE = Some(fmi3GetUInt64);
+    let _: fmi3GetUInt8TYPE = Some(fmi3GetUInt8);
+    let _: fmi3GetVariableDependenciesTYPE = Some(fmi3GetVariableDependencies);
+    let _: fmi3GetVersionTYPE = Some(fmi3GetVersion);
+    let _: fmi3InstantiateCoSimulationTYPE = Some(fmi3InstantiateCoSimulation);
+    let _: fmi3InstantiateModelExchangeTYPE = Some(fmi3InstantiateModelExchange);
+    let _: fmi3InstantiateScheduledExecutionTYPE = Some(fmi3InstantiateScheduledExecution);
+    let _: fmi3ResetTYPE = Some(fmi3Reset);
+    let _: fmi3SerializeFMUStateTYPE = Some(fmi3SerializeFMUState);
+    let _: fmi3SerializedFMUStateSizeTYPE = Some(fmi3SerializedFMUStateSize);
+    let _: fmi3SetBinaryTYPE = Some(fmi3SetBinary);
+    let _: fmi3SetBooleanTYPE = Some(fmi3SetBoolean);
+    let _: fmi3SetClockTYPE = Some(fmi3SetClock);
+    let _: fmi3SetContinuousStatesTYPE = Some(fmi3SetContinuousStates);
+    let _: fmi3SetDebugLoggingTYPE = Some(fmi3SetDebugLogging);
+    let _: fmi3SetFMUStateTYPE = Some(fmi3SetFMUState);
+    let _: fmi3SetFloat32TYPE = Some(fmi3SetFloat32);
+    let _: fmi3SetFloat64TYPE = Some(fmi3SetFloat64);
+    let _: fmi3SetInt16TYPE = Some(fmi3SetInt16);
+    let _: fmi3SetInt32TYPE = Some(fmi3SetInt32);
+    let _: fmi3SetInt64TYPE = Some(fmi3SetInt64);
+    let _: fmi3SetInt8TYPE = Some(fmi3SetInt8);
+    let _: fmi3SetIntervalDecimalTYPE = Some(fmi3SetIntervalDecimal);
+    let _: fmi3SetIntervalFractionTYPE = Some(fmi3SetIntervalFraction);
+    let _: fmi3SetShiftDecimalTYPE = Some(fmi3SetShiftDecimal);
+    let _: fmi3SetShiftFractionTYPE = Some(fmi3SetShiftFraction);
+    let _: fmi3SetStringTYPE = Some(fmi3SetString);
+    let _: fmi3SetTimeTYPE = Some(fmi3SetTime);
+    let _: fmi3SetUInt16TYPE = Some(fmi3SetUInt16);
+    let _: fmi3SetUInt32TYPE = Some(fmi3SetUInt32);
+    let _: fmi3SetUInt64TYPE = Some(fmi3SetUInt64);
+    let _: fmi3SetUInt8TYPE = Some(fmi3SetUInt8);
+    let _: fmi3TerminateTYPE = Some(fmi3Terminate);
+    let _: fmi3UpdateDiscreteStatesTYPE = Some(fmi3UpdateDiscreteStates);
+};

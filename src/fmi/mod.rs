@@ -14,6 +14,7 @@
 pub mod engine_unit;
 mod fmi2;
 mod fmi3;
+pub mod headers;
 pub mod slave;
 pub mod unit;
 pub mod variables;
@@ -23,7 +24,7 @@ use crate::model::Model;
 use crate::snapshot::fnv1a64;
 use engine_unit::EngineUnit;
 use slave::Slave;
-use std::ffi::{CString, c_char, c_int, c_void};
+use std::ffi::{CString, c_char, c_void};
 use std::path::{Path, PathBuf};
 use unit::{SlaveError, SlaveState, Status, Unit};
 use variables::VariableTable;
@@ -314,16 +315,10 @@ impl Call {
     }
 }
 
-/// The FMI 2 logger: `void logger(env, instanceName, status, category, message, ...)`.
-pub(crate) type Fmi2Logger =
-    unsafe extern "C" fn(*mut c_void, *const c_char, c_int, *const c_char, *const c_char, ...);
-/// The FMI 3 logger: `void logMessage(env, status, category, message)`.
-pub(crate) type Fmi3Logger = unsafe extern "C" fn(*mut c_void, c_int, *const c_char, *const c_char);
-
 /// The importer's logging callback and environment, copied at instantiation.
 pub(crate) enum Logger {
-    Fmi2(Option<Fmi2Logger>, *mut c_void),
-    Fmi3(Option<Fmi3Logger>, *mut c_void),
+    Fmi2(headers::fmi2CallbackLogger, *mut c_void),
+    Fmi3(headers::fmi3LogMessageCallback, *mut c_void),
 }
 
 /// One FMU instance: the pointer the importer holds.
@@ -482,7 +477,7 @@ pub(crate) fn send_log(logger: &Logger, name: &CString, status: Status, message:
                 cb(
                     env,
                     name.as_ptr(),
-                    status as c_int,
+                    status as headers::fmi2Status,
                     category.as_ptr(),
                     msg.as_ptr(),
                 )
@@ -492,7 +487,14 @@ pub(crate) fn send_log(logger: &Logger, name: &CString, status: Status, message:
             let msg = c_string(message);
             // SAFETY: `cb` is the importer's fmi3LogMessageCallback; the strings are
             // NUL-terminated and alive for the call.
-            unsafe { cb(env, status as c_int, category.as_ptr(), msg.as_ptr()) }
+            unsafe {
+                cb(
+                    env,
+                    status as headers::fmi3Status,
+                    category.as_ptr(),
+                    msg.as_ptr(),
+                )
+            }
         }
         _ => {}
     }

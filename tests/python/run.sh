@@ -12,9 +12,9 @@ fi
 export PATH="$venv/bin:$PATH"
 # The CLI and fmu-build as the Rust tests build them: the dev-dependencies add features to
 # the libraries the driveline crate uses, so a plain `cargo build` would compile it again
-# (after tests/run-all.sh's `cargo test --release --workspace` this is up to date). fmu-build
+# (after tests/run-all.sh's `cargo test` with the same arguments this is up to date). fmu-build
 # then builds the FMU library for glibc 2.17 (its own target, the crate without the tests'
 # features), and writes Driveline.fmu, Engine.fmu and DrivelineEngine.fmu.
-(cd "$root" && cargo test --release --workspace --no-run && "$root/target/release/fmu-build")
+(cd "$root" && cargo test --release --workspace --features fmu-build/standard-headers --no-run && "$root/target/release/fmu-build")
 cd "$here"
 exec "$venv/bin/python" -m pytest -q "$@"
