@@ -36,11 +36,11 @@ pub fn run(examples: &Path) -> driveline::Result<Findings> {
     let loaded = scenario.apply_to(&model)?;
     let out =
         driveline::transient::run(&loaded, &scenario, scenario.solver_options(), &mut |_| {})?;
-    let surging = &out.summary["surging"];
+    let surging = out.summary.surging.as_ref();
     let findings = Findings {
         frequencies_hz,
-        surging_hz: surging["frequency_hz"].as_f64(),
-        loaded_first_hz: surging["first_natural_frequency_hz"].as_f64(),
+        surging_hz: surging.and_then(|s| s.frequency_hz),
+        loaded_first_hz: surging.and_then(|s| s.first_natural_frequency_hz),
     };
     println!(
         "tip-in: surging at {:?} Hz, first natural frequency of the loaded configuration {:?} Hz",

@@ -100,7 +100,7 @@ fn speeds(model: &str, solver: SolverKind, step: f64, excitation: &str) -> (Vec<
         .iter()
         .flat_map(|row| columns.iter().map(|&c| row[c]))
         .collect();
-    let switches = out.summary["configuration_switches"].as_u64().unwrap();
+    let switches = out.summary.configuration_switches;
     (values, switches)
 }
 

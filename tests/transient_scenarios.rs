@@ -110,17 +110,12 @@ fn truncated_pseudo_modal_follows_the_full_solver_and_surging_matches_the_first_
 /// The surging summary: measured within 5 % of the first natural frequency of the loaded
 /// configuration, which is the clutch's main drive stage.
 fn assert_surges_at_the_first_mode_in_the_main_stage(out: &transient::RunOutput) {
-    let s = &out.summary["surging"];
-    let measured = s["frequency_hz"].as_f64().unwrap();
-    let natural = s["first_natural_frequency_hz"].as_f64().unwrap();
+    let s = out.summary.surging.as_ref().unwrap();
+    let measured = s.frequency_hz.unwrap();
+    let natural = s.first_natural_frequency_hz.unwrap();
     eprintln!("surging {measured:.4} Hz, first natural frequency {natural:.4} Hz");
     assert!(((measured - natural) / natural).abs() < 0.05);
-    assert!(
-        s["loaded_configuration"]
-            .as_str()
-            .unwrap()
-            .contains("clutch=drive2")
-    );
+    assert!(s.loaded_configuration.contains("clutch=drive2"));
 }
 
 #[test]
@@ -352,7 +347,7 @@ fn the_engine_driven_tip_in_surges_at_the_first_mode_with_both_solvers() {
     );
     assert!(rms < 0.01 * osc.amplitude);
     for out in [&modal, &full] {
-        assert_eq!(out.summary["surging"]["cycle_mean"].as_bool(), Some(true));
+        assert!(out.summary.surging.as_ref().unwrap().cycle_mean);
         assert_surges_at_the_first_mode_in_the_main_stage(out);
     }
 }

@@ -53,7 +53,7 @@ fn compare(name: &str, text: &str) {
     let rms = common::rms_difference(&a, &b);
     let start = t.partition_point(|&x| x < 0.3);
     let osc = transient::oscillation(&t[start..], &b[start..]).unwrap();
-    let switches = |r: &transient::RunOutput| r.summary["configuration_switches"].as_u64().unwrap();
+    let switches = |r: &transient::RunOutput| r.summary.configuration_switches;
     let (sm, sf) = (switches(&modal), switches(&full));
     eprintln!(
         "{name}: flywheel speed RMS difference {rms:.3e} rad/s, oscillation amplitude {:.3} \

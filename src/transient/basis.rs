@@ -200,18 +200,17 @@ impl Operator {
         for (x, c) in s.iter_mut().zip(&basis.damping[..d * d]) {
             *x = hh * c;
         }
-        match &basis.mass {
-            Some(m) => s.iter_mut().zip(&m[..d * d]).for_each(|(x, m)| *x += m),
-            None => (0..d).for_each(|i| s[i + i * d] += 1.0),
-        }
-        if basis.diagonal_stiffness {
-            for i in 0..d {
-                s[i + i * d] += hh2 * basis.stiffness[i];
+        match &basis.coordinates {
+            Coordinates::Modal { .. } => {
+                for i in 0..d {
+                    s[i + i * d] = s[i + i * d] + 1.0 + hh2 * basis.stiffness[i];
+                }
             }
-        } else {
-            s.iter_mut()
-                .zip(&basis.stiffness[..d * d])
-                .for_each(|(x, k)| *x += hh2 * k);
+            Coordinates::Physical { mass, .. } => {
+                for ((x, m), k) in s.iter_mut().zip(&mass[..d * d]).zip(&basis.stiffness) {
+                    *x = *x + m + hh2 * k;
+                }
+            }
         }
         cholesky_in_place(s, d).map_err(|_| TransientError::Singular { step: h })?;
         let l = &self.factor[..d * d];
@@ -326,6 +325,28 @@ impl pulp::WithSimd for Fill<'_> {
     }
 }
 
+/// The solver's coordinates, with what only that kind of coordinates has.
+#[derive(Debug, Clone)]
+pub(crate) enum Coordinates {
+    /// Pseudo-modal: the reduced coordinates are `Phi q + x_static`; the mass is the identity
+    /// and the stiffness diagonal.
+    Modal {
+        /// `Phi` (n x d, column-major).
+        phi: Vec<f64>,
+        /// `M Phi` (n x d), which projects a full state onto the basis.
+        mphi: Vec<f64>,
+        /// The zero-force deflection (n).
+        x_static: Vec<f64>,
+    },
+    /// Full: the reduced coordinates themselves, with the mass and its inverse (`d x d`).
+    Physical {
+        /// Mass.
+        mass: Vec<f64>,
+        /// Inverse mass.
+        mass_inv: Vec<f64>,
+    },
+}
+
 /// One configuration's linear system in the solver's coordinates.
 #[derive(Debug, Clone)]
 pub(crate) struct Basis {
@@ -334,19 +355,12 @@ pub(crate) struct Basis {
     pub dim: usize,
     /// Number of rigid-body modes: the first coordinates of a pseudo-modal basis.
     pub rigid: usize,
-    /// Pseudo-modal basis: `Phi` (n x d, column-major), `M Phi`, zero-force deflection.
-    pub phi: Vec<f64>,
-    pub mphi: Vec<f64>,
-    pub x_static: Vec<f64>,
+    /// What the coordinates are: modal or the model's own.
+    pub coordinates: Coordinates,
     /// Natural circular frequencies of the coordinates (pseudo-modal) or of all modes (full).
     pub omega: Vec<f64>,
-    /// Mass (full solver only; the identity in modal coordinates).
-    pub mass: Option<Vec<f64>>,
-    /// Inverse mass (full solver only).
-    pub mass_inv: Option<Vec<f64>>,
     /// Stiffness: `d` diagonal values (modal) or `d x d`.
     pub stiffness: Vec<f64>,
-    pub diagonal_stiffness: bool,
     /// Element dampers and modal damping, `d x d` each, and their sum.
     pub c_elements: Vec<f64>,
     pub c_modal: Vec<f64>,
@@ -418,7 +432,7 @@ impl Basis {
     /// still in steady drive (the full solver's physical coordinates all move with the
     /// driveline's rotation, so the guard would never clear a step).
     pub(crate) fn guards_crossings(&self) -> bool {
-        self.diagonal_stiffness
+        matches!(self.coordinates, Coordinates::Modal { .. })
     }
 }
 
@@ -588,14 +602,13 @@ pub(crate) fn build(
                 rigid,
                 resid_input,
                 resid_nl,
-                phi,
-                mphi,
-                x_static,
+                coordinates: Coordinates::Modal {
+                    phi,
+                    mphi,
+                    x_static,
+                },
                 omega,
-                mass: None,
-                mass_inv: None,
                 stiffness,
-                diagonal_stiffness: true,
                 c_elements,
                 c_modal,
                 damping,
@@ -677,14 +690,9 @@ pub(crate) fn build(
                 rigid,
                 resid_input: vec![0.0; nc],
                 resid_nl: vec![0.0; nc * p],
-                phi: Vec::new(),
-                mphi: Vec::new(),
-                x_static: vec![0.0; n],
+                coordinates: Coordinates::Physical { mass, mass_inv },
                 omega: omega_all,
-                mass: Some(mass),
-                mass_inv: Some(mass_inv),
                 stiffness: flat(&k),
-                diagonal_stiffness: false,
                 c_elements,
                 c_modal,
                 damping,

@@ -26,6 +26,7 @@ pub mod run;
 pub mod scenario;
 mod state;
 mod step;
+pub mod summary;
 mod switching;
 
 pub use run::{Oscillation, Recording, RunError, RunOutput, cycle_mean, oscillation, run};
@@ -37,17 +38,19 @@ pub use scenario::{
 pub use state::SimulatorState;
 use step::CrossingGuard;
 pub use step::TorqueLaw;
+pub use summary::RunSummary;
 use switching::mechanical_energy;
 
 use crate::assembly::{Assembly, AssemblyError, LawSpec};
 use crate::laws::{self, Configuration, State};
 use crate::model::Model;
-use basis::{Basis, Operator, Retained, SmoothSource};
+use basis::{Basis, Coordinates, Operator, Retained, SmoothSource};
 use dense::{all_finite, dot, matvec, matvec_t};
 use std::collections::HashMap;
 
 /// Which integrator to use.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
+#[serde(rename_all = "kebab-case")]
 pub enum SolverKind {
     /// Newmark in the basis of the lowest modes of the current configuration (eq. 13-14).
     PseudoModal,
@@ -581,9 +584,7 @@ impl Simulator {
         self.predicting = false;
         self.enter(&init.configuration)?;
         self.set_full_state(&init.angles, &init.speeds);
-        if self.options.solver == SolverKind::PseudoModal {
-            self.keep_input_angle(&init.angles);
-        }
+        self.keep_input_angle(&init.angles);
         self.recompute_acceleration();
         self.energy = EnergyBalance::default();
         self.initialized = true;
@@ -945,9 +946,9 @@ impl Simulator {
         // (A held clutch's spring adds a mode above the others, there only to hold it.)
         let holds = cfg.states.contains(&HELD);
         if !holds && b.highest_hz > default_max_frequency_hz(dt) {
-            let what = match self.options.solver {
-                SolverKind::PseudoModal => "retained",
-                SolverKind::Full => "model's",
+            let what = match b.coordinates {
+                Coordinates::Modal { .. } => "retained",
+                Coordinates::Physical { .. } => "model's",
             };
             let worst = self
                 .bases
@@ -975,12 +976,12 @@ impl Simulator {
     fn to_full(&self, coords: &[f64], out: &mut [f64], with_static: bool) {
         let b = &self.bases[self.current];
         let n = self.assembly.reduced_dim;
-        match self.options.solver {
-            SolverKind::Full => out[..n].copy_from_slice(&coords[..n]),
-            SolverKind::PseudoModal => {
-                matvec(&b.phi, n, b.dim, coords, out);
+        match &b.coordinates {
+            Coordinates::Physical { .. } => out[..n].copy_from_slice(&coords[..n]),
+            Coordinates::Modal { phi, x_static, .. } => {
+                matvec(phi, n, b.dim, coords, out);
                 if with_static {
-                    for (o, s) in out[..n].iter_mut().zip(&b.x_static) {
+                    for (o, s) in out[..n].iter_mut().zip(x_static) {
                         *o += s;
                     }
                 }
@@ -995,12 +996,12 @@ impl Simulator {
         let n = self.assembly.reduced_dim;
         row.iter()
             .map(|&(r, t)| {
-                let value = match self.options.solver {
-                    SolverKind::Full => coords[r],
-                    SolverKind::PseudoModal => {
-                        let mut s = if with_static { b.x_static[r] } else { 0.0 };
+                let value = match &b.coordinates {
+                    Coordinates::Physical { .. } => coords[r],
+                    Coordinates::Modal { phi, x_static, .. } => {
+                        let mut s = if with_static { x_static[r] } else { 0.0 };
                         for k in 0..b.dim {
-                            s += b.phi[r + k * n] * coords[k];
+                            s += phi[r + k * n] * coords[k];
                         }
                         s
                     }
@@ -1014,17 +1015,17 @@ impl Simulator {
     fn set_full_state(&mut self, x: &[f64], xd: &[f64]) {
         let b = &self.bases[self.current];
         let n = self.assembly.reduced_dim;
-        match self.options.solver {
-            SolverKind::Full => {
+        match &b.coordinates {
+            Coordinates::Physical { .. } => {
                 self.q[..n].copy_from_slice(&x[..n]);
                 self.v[..n].copy_from_slice(&xd[..n]);
             }
-            SolverKind::PseudoModal => {
-                for (t, (xi, s)) in self.ws.t.iter_mut().zip(x.iter().zip(&b.x_static)) {
+            Coordinates::Modal { mphi, x_static, .. } => {
+                for (t, (xi, s)) in self.ws.t.iter_mut().zip(x.iter().zip(x_static)) {
                     *t = xi - s;
                 }
-                matvec_t(&b.mphi, n, b.dim, &self.ws.t, &mut self.q);
-                matvec_t(&b.mphi, n, b.dim, xd, &mut self.v);
+                matvec_t(mphi, n, b.dim, &self.ws.t, &mut self.q);
+                matvec_t(mphi, n, b.dim, xd, &mut self.v);
             }
         }
     }
@@ -1032,9 +1033,12 @@ impl Simulator {
     /// A truncated basis drops the higher modes' share of a deflected state `x`, and with it a
     /// little of the input node's angle, the crank-angle reference: a rigid-body rotation (of
     /// the rigid mode that moves the input node most) restores it exactly without changing a
-    /// deflection. Pseudo-modal coordinates only.
+    /// deflection. Pseudo-modal coordinates only: the full solver's are exact.
     fn keep_input_angle(&mut self, x: &[f64]) {
         let b = &self.bases[self.current];
+        let Coordinates::Modal { phi, .. } = &b.coordinates else {
+            return;
+        };
         let input = self.assembly.input;
         let n = self.assembly.reduced_dim;
         let exact: f64 = self.assembly.transform[input]
@@ -1045,7 +1049,7 @@ impl Simulator {
         let at_input = |k: usize| -> f64 {
             self.assembly.transform[input]
                 .iter()
-                .map(|&(r, t)| t * b.phi[r + k * n])
+                .map(|&(r, t)| t * phi[r + k * n])
                 .sum()
         };
         let Some((k, share)) = (0..b.rigid)
@@ -1082,14 +1086,17 @@ impl Simulator {
         for i in 0..d {
             r[i] -= self.ws.y[i];
         }
-        if b.diagonal_stiffness {
-            for i in 0..d {
-                r[i] -= b.stiffness[i] * self.q[i];
+        match &b.coordinates {
+            Coordinates::Modal { .. } => {
+                for i in 0..d {
+                    r[i] -= b.stiffness[i] * self.q[i];
+                }
             }
-        } else {
-            matvec(&b.stiffness, d, d, &self.q, &mut self.ws.y);
-            for i in 0..d {
-                r[i] -= self.ws.y[i];
+            Coordinates::Physical { .. } => {
+                matvec(&b.stiffness, d, d, &self.q, &mut self.ws.y);
+                for i in 0..d {
+                    r[i] -= self.ws.y[i];
+                }
             }
         }
         for (j, &g) in self.g.iter().enumerate() {
@@ -1098,9 +1105,9 @@ impl Simulator {
                 r[i] -= col[i] * g;
             }
         }
-        match &b.mass_inv {
-            Some(minv) => matvec(minv, d, d, r, &mut self.a),
-            None => self.a[..d].copy_from_slice(&r[..d]),
+        match &b.coordinates {
+            Coordinates::Physical { mass_inv, .. } => matvec(mass_inv, d, d, r, &mut self.a),
+            Coordinates::Modal { .. } => self.a[..d].copy_from_slice(&r[..d]),
         }
     }
 }

@@ -5,12 +5,12 @@
 //! speeds, rattle impacts).
 
 use super::scenario::{ModalDamping, Scenario, SummaryKind};
+use super::summary::{Backout, MeshRattle, Named, Rattle, RunSummary, SpeedPhase, Surging};
 use super::{Simulator, SolverOptions, TransientError};
 use crate::assembly::LawSpec;
 use crate::laws::{self, ClutchSide, MeshState, State};
 use crate::modal::{self, RIGID_BODY_HZ};
 use crate::model::{Model, NodeKind};
-use serde_json::{Map, Value, json};
 
 /// Why a scenario run stopped.
 #[derive(Debug, thiserror::Error)]
@@ -78,8 +78,8 @@ impl Recording {
 pub struct RunOutput {
     /// The channels.
     pub recording: Recording,
-    /// The summary (the JSON object `driveline transient --json` prints).
-    pub summary: Value,
+    /// The summary (serialized, the JSON object `driveline transient --json` prints).
+    pub summary: RunSummary,
 }
 
 /// Runs `scenario` on `model` (with the scenario's excitation node already applied, see
@@ -279,34 +279,6 @@ pub fn run(
     }
     let recording = Recording { columns, rows };
 
-    let mut summary = Map::new();
-    summary.insert("model".into(), json!(model.name));
-    summary.insert("scenario".into(), json!(scenario.file));
-    summary.insert(
-        "solver".into(),
-        json!(match options.solver {
-            super::SolverKind::PseudoModal => "pseudo-modal",
-            super::SolverKind::Full => "full",
-        }),
-    );
-    summary.insert("duration".into(), json!(sim.time()));
-    summary.insert("step".into(), json!(dt));
-    summary.insert("steps".into(), json!(sim.steps()));
-    summary.insert("basis_dimension".into(), json!(sim.basis_dim()));
-    summary.insert("configuration_switches".into(), json!(sim.switches()));
-    summary.insert("basis_count".into(), json!(sim.basis_count()));
-    summary.insert(
-        "final_configuration".into(),
-        json!(sim.configuration().describe(&asm)),
-    );
-    summary.insert("warnings".into(), json!(sim.warnings()));
-    let peak_map: Map<String, Value> = with_law
-        .iter()
-        .zip(&peaks)
-        .map(|(&e, &p)| (asm.element_names[e].clone(), json!(p)))
-        .collect();
-    summary.insert("peak_torques".into(), Value::Object(peak_map));
-
     let node_names: Vec<String> = if scenario.summary.nodes.is_empty() {
         vec![asm.dofs[input].name.clone()]
     } else {
@@ -319,6 +291,29 @@ pub fn run(
             .unwrap_or_default()
     };
     let times = recording.column("time").unwrap_or_default();
+    let mut summary = RunSummary {
+        model: model.name.clone(),
+        scenario: scenario.file.clone(),
+        solver: options.solver,
+        duration: sim.time(),
+        step: dt,
+        steps: sim.steps(),
+        basis_dimension: sim.basis_dim(),
+        configuration_switches: sim.switches(),
+        basis_count: sim.basis_count(),
+        final_configuration: sim.configuration().describe(&asm),
+        warnings: sim.warnings().to_vec(),
+        peak_torques: Named(
+            with_law
+                .iter()
+                .zip(&peaks)
+                .map(|(&e, &p)| (asm.element_names[e].clone(), p))
+                .collect(),
+        ),
+        surging: None,
+        backout: None,
+        rattle: None,
+    };
     match scenario.summary.kind {
         SummaryKind::None => {}
         SummaryKind::Surging => {
@@ -345,29 +340,26 @@ pub fn run(
                 .frequencies_hz()
                 .into_iter()
                 .find(|&f| f >= RIGID_BODY_HZ);
-            summary.insert(
-                "surging".into(),
-                json!({
-                    "node": name,
-                    "cycle_mean": cycle_mean,
-                    "window_start": from,
-                    "frequency_hz": measured.map(|m| m.frequency_hz),
-                    "cycles": measured.map(|m| m.cycles),
-                    "amplitude_rpm": measured.map(|m| m.amplitude * 30.0 / std::f64::consts::PI),
-                    "loaded_configuration": sim.configuration().describe(&asm),
-                    "first_natural_frequency_hz": first,
-                    "relative_difference": match (measured, first) {
-                        (Some(m), Some(f)) => json!((m.frequency_hz - f) / f),
-                        _ => Value::Null,
-                    },
-                }),
-            );
+            summary.surging = Some(Surging {
+                node: name.clone(),
+                cycle_mean,
+                window_start: from,
+                frequency_hz: measured.map(|m| m.frequency_hz),
+                cycles: measured.map(|m| m.cycles),
+                amplitude_rpm: measured.map(|m| m.amplitude * 30.0 / std::f64::consts::PI),
+                loaded_configuration: sim.configuration().describe(&asm),
+                first_natural_frequency_hz: first,
+                relative_difference: match (measured, first) {
+                    (Some(m), Some(f)) => Some((m.frequency_hz - f) / f),
+                    _ => None,
+                },
+            });
         }
         SummaryKind::Backout => {
             let mut bounds = vec![0.0];
             bounds.extend(&scenario.summary.times);
             bounds.push(sim.time());
-            let mut nodes = Map::new();
+            let mut nodes = Vec::new();
             for name in &node_names {
                 let rpm: Vec<f64> = speed_of(name)
                     .iter()
@@ -377,7 +369,7 @@ pub fn run(
                     let i = times.partition_point(|&x| x < t - 1e-12).min(rpm.len() - 1);
                     rpm[i]
                 };
-                let phases: Vec<Value> = bounds
+                let phases: Vec<SpeedPhase> = bounds
                     .windows(2)
                     .map(|w| {
                         let (a, b) = (
@@ -385,45 +377,45 @@ pub fn run(
                             times.partition_point(|&x| x <= w[1] + 1e-12),
                         );
                         let slice = &rpm[a..b];
-                        json!({
-                            "from": w[0], "to": w[1],
-                            "rpm_start": at(w[0]), "rpm_end": at(w[1]),
-                            "rpm_min": slice.iter().copied().fold(f64::INFINITY, f64::min),
-                            "rpm_max": slice.iter().copied().fold(f64::NEG_INFINITY, f64::max),
-                        })
+                        SpeedPhase {
+                            from: w[0],
+                            to: w[1],
+                            rpm_start: at(w[0]),
+                            rpm_end: at(w[1]),
+                            rpm_min: slice.iter().copied().fold(f64::INFINITY, f64::min),
+                            rpm_max: slice.iter().copied().fold(f64::NEG_INFINITY, f64::max),
+                        }
                     })
                     .collect();
-                nodes.insert(name.clone(), json!(phases));
+                nodes.push((name.clone(), phases));
             }
-            summary.insert("backout".into(), json!({ "phases": nodes }));
+            summary.backout = Some(Backout {
+                phases: Named(nodes),
+            });
         }
         SummaryKind::Rattle => {
             let window = (sim.time() - from).max(f64::MIN_POSITIVE);
-            let gears: Map<String, Value> = meshes
+            let meshes = meshes
                 .iter()
                 .enumerate()
                 .map(|(m, &c)| {
                     let name = asm.element_names[asm.couplings[c].element].clone();
-                    (
-                        name,
-                        json!({
-                            "impacts": impacts[m],
-                            "impacts_per_second": impacts[m] as f64 / window,
-                            "largest_impact_force_n": largest[m],
-                        }),
-                    )
+                    let rattle = MeshRattle {
+                        impacts: impacts[m],
+                        impacts_per_second: impacts[m] as f64 / window,
+                        largest_impact_force_n: largest[m],
+                    };
+                    (name, rattle)
                 })
                 .collect();
-            summary.insert(
-                "rattle".into(),
-                json!({ "window_start": from, "window": window, "meshes": gears }),
-            );
+            summary.rattle = Some(Rattle {
+                window_start: from,
+                window,
+                meshes: Named(meshes),
+            });
         }
     }
-    Ok(RunOutput {
-        recording,
-        summary: Value::Object(summary),
-    })
+    Ok(RunOutput { recording, summary })
 }
 
 /// The mean of `y(t)` over the time the crank (its angle `angle(t)`, increasing) takes to turn

@@ -5,7 +5,7 @@
 //! moved past its bounds, and a Hermite root), and the rest of the step after a switch
 //! ([`super::switching`]). Dispatched once per instruction set ([`pulp::Arch`]).
 
-use super::basis::SmoothSource;
+use super::basis::{Coordinates, SmoothSource};
 use super::dense::{dot, matvec, scaled_max, weighted_distance};
 use super::{Simulator, TransientError, basis, measures};
 use crate::assembly::LawSpec;
@@ -393,7 +393,7 @@ impl Simulator {
         ws.torque1 = tau;
         let (q0, v0, a0) = (&self.q[..d], &self.v[..d], &self.a[..d]);
         // r = M vp + h/2 (f - K (q0 + h/2 v0)).
-        if b.diagonal_stiffness && b.mass.is_none() {
+        if let Coordinates::Modal { .. } = b.coordinates {
             let (load, input, stiffness) = (&b.load[..d], &b.input[..d], &b.stiffness[..d]);
             let (vp, r) = (&mut ws.vp[..d], &mut ws.r[..d]);
             for i in 0..d {
@@ -407,9 +407,9 @@ impl Simulator {
                 ws.t[i] = q0[i] + hh * v0[i];
             }
             matvec(&b.stiffness, d, d, &ws.t, &mut ws.y);
-            match &b.mass {
-                Some(m) => matvec(m, d, d, &ws.vp, &mut ws.r),
-                None => ws.r[..d].copy_from_slice(&ws.vp[..d]),
+            match &b.coordinates {
+                Coordinates::Physical { mass, .. } => matvec(mass, d, d, &ws.vp, &mut ws.r),
+                Coordinates::Modal { .. } => ws.r[..d].copy_from_slice(&ws.vp[..d]),
             }
             for i in 0..d {
                 ws.r[i] += hh * (b.load[i] + b.input[i] * tau - ws.y[i]);

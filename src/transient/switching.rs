@@ -2,9 +2,9 @@
 //! flank, or a switch of configuration, its state projected onto the new basis without raising
 //! the kinetic + strain energy; the energy such a projection leaves out.
 
-use super::basis::SmoothSource;
+use super::basis::{Coordinates, SmoothSource};
 use super::dense::{dot, matvec};
-use super::{HELD, Simulator, SolverKind, TransientError};
+use super::{HELD, Simulator, TransientError};
 use crate::assembly::{Assembly, Coupling, LawSpec};
 use crate::laws::{self, Configuration, State};
 
@@ -159,9 +159,9 @@ impl Simulator {
         MeasureMotion {
             rate,
             acceleration: dot(col, &self.a[..d]),
-            flexibility: match self.options.solver {
-                SolverKind::PseudoModal => dot(col, col),
-                SolverKind::Full => b.measure_norm[coupling],
+            flexibility: match b.coordinates {
+                Coordinates::Modal { .. } => dot(col, col),
+                Coordinates::Physical { .. } => b.measure_norm[coupling],
             },
             force: piece.stiffness * value + piece.offset + piece.damping * rate,
         }
@@ -174,7 +174,11 @@ impl Simulator {
     /// configuration entered.
     pub(super) fn hold(&mut self, coupling: usize, target: f64) -> Result<(), TransientError> {
         // (A pseudo-modal held basis gives the deflection by its residual flexibility.)
-        let position = (self.options.solver == SolverKind::Full).then_some(target);
+        let physical = matches!(
+            self.bases[self.current].coordinates,
+            Coordinates::Physical { .. }
+        );
+        let position = physical.then_some(target);
         let loss = self.stop_measure(coupling, position);
         if self.track_energy {
             self.energy.hysteresis += loss;
@@ -193,9 +197,9 @@ impl Simulator {
         let col = &b.measure[coupling * d..(coupling + 1) * d];
         // u = M^-1 v in the solver's coordinates.
         let u = &mut self.ws.y[..d];
-        match &b.mass_inv {
-            Some(minv) => matvec(minv, d, d, col, u),
-            None => u.copy_from_slice(col),
+        match &b.coordinates {
+            Coordinates::Physical { mass_inv, .. } => matvec(mass_inv, d, d, col, u),
+            Coordinates::Modal { .. } => u.copy_from_slice(col),
         }
         let flexibility = dot(col, u);
         for (v, ui) in self.v[..d].iter_mut().zip(u.iter()) {
@@ -252,64 +256,65 @@ impl Simulator {
         key.states
             .clone_from(&self.bases[self.current].config.states);
         key.states[coupling] = next;
-        match self.options.solver {
-            SolverKind::Full => {
-                self.enter(&key)?;
-            }
-            SolverKind::PseudoModal => {
-                let mut x = std::mem::take(&mut self.ws.x);
-                let mut xd = std::mem::take(&mut self.ws.xd);
-                let mut x1 = std::mem::take(&mut self.ws.x_projected);
-                let mut xd1 = std::mem::take(&mut self.ws.xd_projected);
-                self.to_full(&self.q, &mut x, true);
-                self.to_full(&self.v, &mut xd, false);
-                let (before, rate_before) = target.unwrap_or_else(|| self.measure(coupling));
-                self.enter(&key)?;
-                self.set_full_state(&x[..n], &xd[..n]);
-                // Energy the plain M-orthogonal projection leaves out (in the linear pieces of
-                // the new configuration it is not negative: the retained modes are M- and
-                // K-orthogonal, the dropped ones only carry energy away).
-                self.to_full(&self.q, &mut x1, true);
-                self.to_full(&self.v, &mut xd1, false);
-                let projection_loss =
-                    projection_loss(&self.assembly, (&x[..n], &xd[..n]), (&x1[..n], &xd1[..n]));
-                self.ws.x = x;
-                self.ws.xd = xd;
-                self.ws.x_projected = x1;
-                self.ws.xd_projected = xd1;
-                // A truncated basis does not represent the old state exactly: restore the
-                // switching measure and its rate by the smallest change of the coordinates,
-                // so that the crossing just located is not undone by the projection (zero
-                // when every mode is retained). When the measure is poorly represented in
-                // the new basis (a stiff local mode dropped, |col| small) that change is
-                // large and, repeated at every switch of a chattering mesh, pumps energy in:
-                // only the part of it that does not raise the kinetic + strain energy above
-                // the state's before the switch is applied.
-                let (after, rate_after) = self.measure(coupling);
-                let b = &self.bases[self.current];
-                let d = b.dim;
-                let col = &b.measure[coupling * d..(coupling + 1) * d];
-                let norm = dot(col, col);
-                // A measure (almost) orthogonal to the basis cannot be restored (the basis
-                // selection keeps the modes of every closed coupling, so this is a guard).
-                if norm > 1e-6 * b.measure_norm[coupling] {
-                    let (fq, fv) = ((before - after) / norm, (rate_before - rate_after) / norm);
-                    // Energy along the correction: E(l) = E(0) + l slope + l^2 curv (identity
-                    // mass, diagonal stiffness w^2; exact while the couplings stay in the
-                    // pieces of the new configuration).
-                    let (mut slope, mut curv) = (0.0, 0.0);
-                    for i in 0..d {
-                        let (dq, dv) = (fq * col[i], fv * col[i]);
-                        let k = b.stiffness[i];
-                        slope += self.v[i] * dv + k * self.q[i] * dq;
-                        curv += 0.5 * (dv * dv + k * dq * dq);
-                    }
-                    let room = projection_loss.max(0.0);
-                    let scale = energy_limited_step(slope, curv, room);
-                    for i in 0..d {
-                        self.q[i] += scale * fq * col[i];
-                        self.v[i] += scale * fv * col[i];
-                    }
+        let physical = matches!(
+            self.bases[self.current].coordinates,
+            Coordinates::Physical { .. }
+        );
+        if physical {
+            self.enter(&key)?;
+        } else {
+            let mut x = std::mem::take(&mut self.ws.x);
+            let mut xd = std::mem::take(&mut self.ws.xd);
+            let mut x1 = std::mem::take(&mut self.ws.x_projected);
+            let mut xd1 = std::mem::take(&mut self.ws.xd_projected);
+            self.to_full(&self.q, &mut x, true);
+            self.to_full(&self.v, &mut xd, false);
+            let (before, rate_before) = target.unwrap_or_else(|| self.measure(coupling));
+            self.enter(&key)?;
+            self.set_full_state(&x[..n], &xd[..n]);
+            // Energy the plain M-orthogonal projection leaves out (in the linear pieces of
+            // the new configuration it is not negative: the retained modes are M- and
+            // K-orthogonal, the dropped ones only carry energy away).
+            self.to_full(&self.q, &mut x1, true);
+            self.to_full(&self.v, &mut xd1, false);
+            let projection_loss =
+                projection_loss(&self.assembly, (&x[..n], &xd[..n]), (&x1[..n], &xd1[..n]));
+            self.ws.x = x;
+            self.ws.xd = xd;
+            self.ws.x_projected = x1;
+            self.ws.xd_projected = xd1;
+            // A truncated basis does not represent the old state exactly: restore the
+            // switching measure and its rate by the smallest change of the coordinates,
+            // so that the crossing just located is not undone by the projection (zero
+            // when every mode is retained). When the measure is poorly represented in
+            // the new basis (a stiff local mode dropped, |col| small) that change is
+            // large and, repeated at every switch of a chattering mesh, pumps energy in:
+            // only the part of it that does not raise the kinetic + strain energy above
+            // the state's before the switch is applied.
+            let (after, rate_after) = self.measure(coupling);
+            let b = &self.bases[self.current];
+            let d = b.dim;
+            let col = &b.measure[coupling * d..(coupling + 1) * d];
+            let norm = dot(col, col);
+            // A measure (almost) orthogonal to the basis cannot be restored (the basis
+            // selection keeps the modes of every closed coupling, so this is a guard).
+            if norm > 1e-6 * b.measure_norm[coupling] {
+                let (fq, fv) = ((before - after) / norm, (rate_before - rate_after) / norm);
+                // Energy along the correction: E(l) = E(0) + l slope + l^2 curv (identity
+                // mass, diagonal stiffness w^2; exact while the couplings stay in the
+                // pieces of the new configuration).
+                let (mut slope, mut curv) = (0.0, 0.0);
+                for i in 0..d {
+                    let (dq, dv) = (fq * col[i], fv * col[i]);
+                    let k = b.stiffness[i];
+                    slope += self.v[i] * dv + k * self.q[i] * dq;
+                    curv += 0.5 * (dv * dv + k * dq * dq);
+                }
+                let room = projection_loss.max(0.0);
+                let scale = energy_limited_step(slope, curv, room);
+                for i in 0..d {
+                    self.q[i] += scale * fq * col[i];
+                    self.v[i] += scale * fv * col[i];
                 }
             }
         }
