@@ -5,7 +5,8 @@
 //! tip-in under a table of the engine's cycle-mean torque.
 
 use criterion::{Criterion, criterion_group, criterion_main};
-use driveline::engine::{Engine, EngineFile};
+use driveline::engine::Engine;
+use driveline::io::EngineFile;
 use driveline::model::Model;
 use driveline::transient::{self, Scenario, Schedule};
 use std::hint::black_box;

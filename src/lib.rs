@@ -17,6 +17,7 @@ pub mod engine;
 mod error;
 pub mod fmi;
 pub mod frequency;
+pub mod io;
 pub mod laws;
 pub mod modal;
 pub mod model;

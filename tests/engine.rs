@@ -2,7 +2,8 @@
 //! pumping work, the reciprocating masses' order series, the first law recovered from the
 //! computed pressure, the indicated work as a loop integral, and the file's errors.
 
-use driveline::engine::{Engine, EngineFile, EngineSpec, OperatingPoint};
+use driveline::engine::{Engine, EngineSpec, OperatingPoint};
+use driveline::io::EngineFile;
 use std::f64::consts::PI;
 
 fn example() -> EngineSpec {
@@ -306,7 +307,7 @@ fn the_example_engine_is_a_plausible_1600() {
 
 #[test]
 fn a_bad_engine_file_is_refused_naming_its_section_and_field() {
-    let base = driveline::engine::file::DEFAULT_ENGINE_TOML;
+    let base = driveline::io::engine_file::DEFAULT_ENGINE_TOML;
     for (from, to, message) in [
         (
             "cylinders = 4",
@@ -376,7 +377,7 @@ fn a_pressure_trace_replaces_the_fired_model() {
         csv.push_str(&format!("{a},{p}\n"));
     }
     std::fs::write(dir.join("trace.csv"), csv).unwrap();
-    let text = driveline::engine::file::DEFAULT_ENGINE_TOML.replacen(
+    let text = driveline::io::engine_file::DEFAULT_ENGINE_TOML.replacen(
         "name = ",
         "pressure_trace = \"trace.csv\"\nname = ",
         1,
@@ -572,7 +573,8 @@ fn the_engine_map_is_the_mean_torque_of_each_point() {
 /// their derivatives) at 800 and 6000 rpm, fired and motored; nothing panics.
 #[test]
 fn mutated_engine_files_run_finite_or_are_refused_naming_the_field() {
-    let base: toml::Table = toml::from_str(driveline::engine::file::DEFAULT_ENGINE_TOML).unwrap();
+    let base: toml::Table =
+        toml::from_str(driveline::io::engine_file::DEFAULT_ENGINE_TOML).unwrap();
     let values: [(&str, Option<toml::Value>); 6] = [
         ("negative", Some(toml::Value::Float(-1.0))),
         ("zero", Some(toml::Value::Float(0.0))),

@@ -2,11 +2,12 @@
 //! and driveline units coupled by a Gauss-Seidel master against the driveline with the engine
 //! inside.
 
-use driveline::engine::{Engine, EngineFile};
+use driveline::engine::Engine;
 use driveline::fmi::engine_unit::EngineUnit;
 use driveline::fmi::slave::Slave;
 use driveline::fmi::unit::{SlaveError, Unit};
 use driveline::fmi::variables::VarType;
+use driveline::io::EngineFile;
 use driveline::model::Model;
 use std::path::Path;
 

@@ -1,10 +1,11 @@
 //! The driveline FMU with the engine model inside (issue 20, use 3): its `throttle` input, its
 //! steps against the CLI's transient under the same engine, and its refusals.
 
-use driveline::engine::{Engine, EngineFile};
+use driveline::engine::Engine;
 use driveline::fmi::slave::Slave;
 use driveline::fmi::unit::Unit;
 use driveline::fmi::variables::VarType;
+use driveline::io::EngineFile;
 use driveline::model::Model;
 use driveline::transient::{self, Scenario};
 use std::path::Path;

@@ -4,8 +4,9 @@
 use driveline::assembly::Assembly;
 use driveline::frequency::runup::{Runup, RunupSpec};
 use driveline::frequency::{
-    self, ForcedResponse, FrequencyError, HarmonicOptions, Method, harmonic, parse_frequencies,
+    self, ForcedResponse, FrequencyError, HarmonicOptions, Method, harmonic,
 };
+use driveline::io::parse_frequencies;
 use driveline::laws::Configuration;
 use driveline::modal;
 use driveline::model::Model;

@@ -9,12 +9,12 @@
 
 pub mod import;
 
-use driveline::engine::EngineFile;
 use driveline::fmi::variables::{Causality, UNITS, VarType, VariableTable};
 use driveline::fmi::{
     LOG_CATEGORIES, MODEL_IDENTIFIER, RESOURCE_ENGINE_FILES, RESOURCE_MODEL_FILES,
     instantiation_token, resource_text, slave::DEFAULT_INITIAL_RPM,
 };
+use driveline::io::EngineFile;
 use driveline::model::Model;
 use driveline::transient::SolverOptions;
 use quick_xml::Writer;

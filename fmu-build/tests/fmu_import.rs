@@ -95,10 +95,11 @@ fn fmu_steps_like_the_native_simulator() {
 /// refused at packaging, naming the file.
 #[test]
 fn the_fmu_with_the_engine_inside_steps_like_the_slave() {
-    use driveline::engine::{Engine, EngineFile};
+    use driveline::engine::Engine;
     use driveline::fmi::slave::Slave;
     use driveline::fmi::unit::Unit;
     use driveline::fmi::variables::VarType;
+    use driveline::io::EngineFile;
     let root = Path::new(env!("CARGO_MANIFEST_DIR")).parent().unwrap();
     let out = std::env::temp_dir().join(format!("driveline-fmu-engine-{}", std::process::id()));
     let model_path = root.join("examples/compact_fwd_car.toml");
@@ -164,7 +165,8 @@ fn the_fmu_with_the_engine_inside_steps_like_the_slave() {
 /// and its time advances with the steps.
 #[test]
 fn the_engine_fmu_answers_through_the_c_abi() {
-    use driveline::engine::{Engine, EngineFile};
+    use driveline::engine::Engine;
+    use driveline::io::EngineFile;
     let root = Path::new(env!("CARGO_MANIFEST_DIR")).parent().unwrap();
     let out = std::env::temp_dir().join(format!("driveline-engine-fmu-{}", std::process::id()));
     let engine_path = root.join("examples/engine_inline_four.toml");

@@ -3,7 +3,8 @@
 
 use super::plot::{Line, write_svg};
 use anyhow::{Context, bail};
-use driveline::engine::{Cycle, Engine, EngineFile, EngineSpec, HIGHEST_ORDER, OperatingPoint};
+use driveline::engine::{Cycle, Engine, EngineSpec, HIGHEST_ORDER, OperatingPoint};
+use driveline::io::EngineFile;
 use serde_json::json;
 use std::f64::consts::PI;
 use std::fmt::Write as _;

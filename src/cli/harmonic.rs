@@ -2,7 +2,8 @@
 
 use anyhow::Context;
 use driveline::assembly::Assembly;
-use driveline::frequency::{self, HarmonicOptions, Method, harmonic, parse_frequencies};
+use driveline::frequency::{self, HarmonicOptions, Method, harmonic};
+use driveline::io::parse_frequencies;
 use driveline::laws::Configuration;
 use serde_json::{Map, Value, json};
 use std::path::PathBuf;

@@ -1,6 +1,7 @@
 //! Comma-separated tables with one header line, as the signal subcommands read and write them.
 
 use anyhow::{Context, Result, bail};
+use driveline::io::csv;
 use driveline::signal::AngleHistory;
 use std::io::Write;
 use std::path::{Path, PathBuf};
@@ -16,45 +17,18 @@ pub struct Table {
 }
 
 impl Table {
-    /// Reads `path`: a header line of comma-separated names, then rows of as many numbers. Blank
-    /// lines are skipped.
+    /// Reads `path`: a header line of comma-separated names, then rows of as many numbers
+    /// ([`driveline::io::csv`]).
     pub fn read(path: &Path) -> Result<Table> {
         let file = path.display().to_string();
         let text = std::fs::read_to_string(path)
             .with_context(|| format!("{file}: cannot read the file"))?;
-        let mut lines = text
-            .lines()
-            .enumerate()
-            .filter(|(_, l)| !l.trim().is_empty());
-        let Some((_, header)) = lines.next() else {
-            bail!("{file}: the file is empty (a header line is needed)")
-        };
-        let header: Vec<String> = header.split(',').map(|s| s.trim().to_string()).collect();
-        let mut columns = vec![Vec::new(); header.len()];
-        for (number, line) in lines {
-            let fields: Vec<&str> = line.split(',').collect();
-            if fields.len() != header.len() {
-                bail!(
-                    "{file}:{}: expected {} fields, found {}",
-                    number + 1,
-                    header.len(),
-                    fields.len()
-                );
-            }
-            for ((column, field), name) in columns.iter_mut().zip(fields).zip(&header) {
-                let value = field.trim().parse::<f64>().with_context(|| {
-                    format!(
-                        "{file}:{}: column '{name}': cannot read '{}' as a number",
-                        number + 1,
-                        field.trim()
-                    )
-                })?;
-                column.push(value);
-            }
-        }
+        let table = csv::Table::parse(&text, csv::Header::Required)
+            .with_context(|| format!("{file}: not a table of numbers"))?;
+        let columns = (0..table.header.len()).map(|i| table.column(i)).collect();
         Ok(Table {
             file,
-            header,
+            header: table.header,
             columns,
         })
     }
@@ -121,21 +95,9 @@ pub fn history(
 
 /// Writes columns under `header` as CSV to `output`, or to standard output when `None`.
 pub fn write(output: Option<&PathBuf>, header: &[String], columns: &[&[f64]]) -> Result<()> {
-    let mut text =
-        String::with_capacity(24 * columns.len() * columns.first().map_or(0, |c| c.len()) + 64);
-    text.push_str(&header.join(","));
-    text.push('\n');
-    let rows = columns.first().map_or(0, |c| c.len());
-    for row in 0..rows {
-        for (i, column) in columns.iter().enumerate() {
-            if i > 0 {
-                text.push(',');
-            }
-            text.push_str(&column[row].to_string());
-        }
-        text.push('\n');
-    }
-    emit(output, &text)
+    let mut text = Vec::with_capacity(24 * columns.len() * columns.first().map_or(0, |c| c.len()));
+    csv::write_columns(&mut text, header, columns)?;
+    emit(output, &String::from_utf8(text)?)
 }
 
 /// Writes `text` to `output`, or to standard output when `None`.

@@ -86,12 +86,12 @@ pub fn run(args: Args) -> anyhow::Result<()> {
             let file = std::fs::File::create(path)
                 .with_context(|| format!("creating {}", path.display()))?;
             let mut w = std::io::BufWriter::new(file);
-            out.recording.write_csv(&mut w)?;
+            driveline::io::csv::write_recording(&mut w, &out.recording)?;
         }
         None if !args.json => {
             let stdout = std::io::stdout();
             let mut w = std::io::BufWriter::new(stdout.lock());
-            out.recording.write_csv(&mut w)?;
+            driveline::io::csv::write_recording(&mut w, &out.recording)?;
         }
         None => {}
     }

@@ -18,12 +18,47 @@
 //! interpolation with the first law's slope: a throttle is one multiplication, and the torque
 //! at any crank angle costs `n` square roots and interpolations.
 
-pub mod file;
-
 use crate::model::Model;
 use std::f64::consts::PI;
 
-pub use file::{EngineError, EngineFile};
+/// An engine file that cannot be read or does not describe a valid engine.
+#[derive(Debug, thiserror::Error)]
+pub enum EngineError {
+    /// The file (or the pressure trace it names) could not be read.
+    #[error("{file}: cannot read: {cause}")]
+    Io {
+        /// The file.
+        file: String,
+        /// The I/O error.
+        cause: std::io::Error,
+    },
+    /// Not valid TOML/JSON, or a wrong top-level key.
+    #[error("{file}: {message}")]
+    Syntax {
+        /// Engine file.
+        file: String,
+        /// Parser message.
+        message: String,
+    },
+    /// `format` missing or not `engine-model/1`.
+    #[error("{file}: field 'format': expected \"engine-model/1\", found \"{found}\"")]
+    Format {
+        /// Engine file.
+        file: String,
+        /// What was found (empty when missing).
+        found: String,
+    },
+    /// A field of a section is missing, unknown, of the wrong type or out of range.
+    #[error("{file}: [{section}]: {message}")]
+    Field {
+        /// Engine file (or pressure trace).
+        file: String,
+        /// Section (`geometry`, `gas`, `combustion`, `friction`, `pressure_trace`).
+        section: &'static str,
+        /// What is wrong, with the field name.
+        message: String,
+    },
+}
 
 /// Grid of the closed part's pressure curve, degrees of crank angle.
 pub const GRID_DEG: f64 = 0.1;
@@ -410,7 +445,8 @@ pub struct Engine {
 }
 
 impl Engine {
-    /// Precomputes the pressure curves of `spec` (which [`EngineFile`] has validated).
+    /// Precomputes the pressure curves of `spec` (which [`crate::io::EngineFile`] has
+    /// validated).
     pub fn new(spec: EngineSpec) -> Self {
         let g = &spec.geometry;
         let n = g.cylinders;

@@ -11,7 +11,8 @@ use super::unit::{
     split_step, variable,
 };
 use super::variables::{Binding, Causality, Param, VarType, VariableTable, leaf};
-use crate::engine::{Engine, EngineFile, OperatingPoint};
+use crate::engine::{Engine, OperatingPoint};
+use crate::io::EngineFile;
 use crate::snapshot::{Kind, Writer};
 
 /// Start value of the `speed` input, rad/s (1000 rpm, the driveline's `initial_rpm`).

@@ -19,7 +19,8 @@ pub mod slave;
 pub mod unit;
 pub mod variables;
 
-use crate::engine::{Engine, EngineFile};
+use crate::engine::Engine;
+use crate::io::EngineFile;
 use crate::model::Model;
 use crate::snapshot::fnv1a64;
 use engine_unit::EngineUnit;

@@ -54,23 +54,6 @@ impl Recording {
         let i = self.columns.iter().position(|c| c == name)?;
         Some(self.rows.iter().map(|r| r[i]).collect())
     }
-
-    /// Writes the CSV text.
-    pub fn write_csv(&self, out: &mut dyn std::io::Write) -> std::io::Result<()> {
-        writeln!(out, "{}", self.columns.join(","))?;
-        let mut line = String::new();
-        for row in &self.rows {
-            line.clear();
-            for (i, v) in row.iter().enumerate() {
-                if i > 0 {
-                    line.push(',');
-                }
-                line.push_str(&format!("{v}"));
-            }
-            writeln!(out, "{line}")?;
-        }
-        Ok(())
-    }
 }
 
 /// The result of a scenario run.

@@ -1,7 +1,8 @@
 //! The engine file (`format = "engine-model/1"`, TOML or JSON): read and validated into an
 //! [`EngineSpec`], with errors that name the file, the section and the field.
 
-use super::{Combustion, EngineSpec, Friction, Gas, Geometry, PressureTrace};
+use super::csv::{Header, Table};
+use crate::engine::{Combustion, EngineError, EngineSpec, Friction, Gas, Geometry, PressureTrace};
 use crate::model::{MAX_MAGNITUDE, deserialize, toml_syntax_message};
 use serde::Deserialize;
 use std::path::Path;
@@ -11,45 +12,6 @@ pub const FORMAT: &str = "engine-model/1";
 
 /// The example engine (`examples/engine_inline_four.toml`), embedded.
 pub const DEFAULT_ENGINE_TOML: &str = include_str!("../../examples/engine_inline_four.toml");
-
-/// An engine file that cannot be read or does not describe a valid engine.
-#[derive(Debug, thiserror::Error)]
-pub enum EngineError {
-    /// The file (or the pressure trace it names) could not be read.
-    #[error("{file}: cannot read: {cause}")]
-    Io {
-        /// The file.
-        file: String,
-        /// The I/O error.
-        cause: std::io::Error,
-    },
-    /// Not valid TOML/JSON, or a wrong top-level key.
-    #[error("{file}: {message}")]
-    Syntax {
-        /// Engine file.
-        file: String,
-        /// Parser message.
-        message: String,
-    },
-    /// `format` missing or not `engine-model/1`.
-    #[error("{file}: field 'format': expected \"engine-model/1\", found \"{found}\"")]
-    Format {
-        /// Engine file.
-        file: String,
-        /// What was found (empty when missing).
-        found: String,
-    },
-    /// A field of a section is missing, unknown, of the wrong type or out of range.
-    #[error("{file}: [{section}]: {message}")]
-    Field {
-        /// Engine file (or pressure trace).
-        file: String,
-        /// Section (`geometry`, `gas`, `combustion`, `friction`, `pressure_trace`).
-        section: &'static str,
-        /// What is wrong, with the field name.
-        message: String,
-    },
-}
 
 #[derive(Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -400,37 +362,30 @@ fn read_trace(path: &Path) -> Result<PressureTrace, EngineError> {
         section: "pressure_trace",
         message: format!("line {line}: {message}"),
     };
+    let table = Table::parse(&text, Header::Required).map_err(|e| EngineError::Field {
+        file: file.clone(),
+        section: "pressure_trace",
+        message: e.to_string(),
+    })?;
     let mut trace = PressureTrace {
         angle_deg: Vec::new(),
         pressure: Vec::new(),
     };
-    for (i, row) in text.lines().enumerate().skip(1) {
-        let row = row.trim();
-        if row.is_empty() {
-            continue;
-        }
-        let cells: Vec<&str> = row.split(',').map(str::trim).collect();
-        let [angle, pressure] = cells[..] else {
+    for &(line, ref row) in &table.rows {
+        let &[angle, pressure] = &row[..] else {
             return Err(bad(
-                i + 1,
-                format!("expected 2 columns, found {}", cells.len()),
+                line,
+                format!("expected 2 columns, found {}", row.len()),
             ));
         };
-        let parse = |s: &str, what: &str| -> Result<f64, EngineError> {
-            s.parse::<f64>()
-                .ok()
-                .filter(|v| v.is_finite())
-                .ok_or_else(|| bad(i + 1, format!("{what} '{s}' is not a finite number")))
-        };
-        let (angle, pressure) = (parse(angle, "angle")?, parse(pressure, "pressure")?);
         if !(0.0..720.0).contains(&angle) || trace.angle_deg.last().is_some_and(|&a| angle <= a) {
             return Err(bad(
-                i + 1,
+                line,
                 format!("angle {angle}: the angles must ascend within [0, 720)"),
             ));
         }
         if pressure < 0.0 {
-            return Err(bad(i + 1, format!("pressure {pressure}: must be >= 0")));
+            return Err(bad(line, format!("pressure {pressure}: must be >= 0")));
         }
         trace.angle_deg.push(angle);
         trace.pressure.push(pressure);
