@@ -46,7 +46,7 @@ fn simulate(model: &Model, scenario: &Scenario, options: &SolverOptions) -> f64 
 
 fn steps(mut sim: Simulator, scenario: &Scenario) -> f64 {
     let ex = &scenario.excitation;
-    let input = sim.assembly().input;
+    let input = sim.assembly().input_node();
     for _ in 0..100_000 {
         let t = ex.torque(sim.time(), sim.angle(input), sim.speed(input));
         sim.step(t).unwrap();
@@ -121,7 +121,7 @@ fn bench(c: &mut Criterion) {
                     for _ in 0..10_000 {
                         sim.step(torque).unwrap();
                     }
-                    black_box(sim.speed(0))
+                    black_box(sim.speed(sim.assembly().input_node()))
                 },
                 BatchSize::PerIteration,
             )

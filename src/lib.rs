@@ -25,7 +25,7 @@ pub mod signal;
 pub mod snapshot;
 pub mod transient;
 
-pub use assembly::Assembly;
+pub use assembly::{Assembly, CouplingId, ElementId, NodeId};
 pub use error::{Error, Result};
 pub use laws::Configuration;
 pub use model::Model;

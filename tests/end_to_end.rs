@@ -57,8 +57,8 @@ fn transient_runup_through_probe_ias_and_orders_matches_the_harmonic_prediction(
     };
     let mut sim = Simulator::new(&model, options).unwrap();
     sim.initialize(rpm0, mean_torque).unwrap();
-    let input = sim.assembly().input;
-    let nodes = [input, 1]; // flywheel, gearbox
+    let input = sim.assembly().input_node();
+    let nodes = [input, sim.assembly().node("gearbox").unwrap()];
     let steps = (duration / 1e-4) as usize;
     let mut time = Vec::with_capacity(steps);
     let mut speed = vec![Vec::with_capacity(steps); nodes.len()];
@@ -113,7 +113,8 @@ fn transient_runup_through_probe_ias_and_orders_matches_the_harmonic_prediction(
             .iter()
             .map(|b| order * b.rpm / 60.0)
             .collect();
-        let predicted = harmonic(&asm, &cfg, &hopts, input, amplitude, &frequencies).unwrap();
+        let predicted =
+            harmonic(&asm, &cfg, &hopts, input.index(), amplitude, &frequencies).unwrap();
         for (k, block) in spectrum.blocks.iter().enumerate() {
             // Away from the peak (half-power band ~ +-zeta) and from the ends of the record.
             let near_peak = (block.rpm / critical - 1.0).abs() < 0.15;
@@ -121,13 +122,14 @@ fn transient_runup_through_probe_ias_and_orders_matches_the_harmonic_prediction(
                 continue;
             }
             let measured = block.amplitudes[0];
-            let expected = predicted.speed_amplitude[node][k];
+            let expected = predicted.speed_amplitude[node.index()][k];
             let error = (measured / expected - 1.0).abs();
             worst = worst.max(error);
             compared += 1;
             assert!(
                 error < 0.05,
-                "node {node} at {:.0} rpm: measured {measured:.5} rad/s, predicted {expected:.5}",
+                "node {} at {:.0} rpm: measured {measured:.5} rad/s, predicted {expected:.5}",
+                node.index(),
                 block.rpm
             );
         }

@@ -121,7 +121,7 @@ fn the_default_basis_runs_a_load_jump_and_a_sampled_tip_in() {
                 }
             }
             let [a, b] = &runs;
-            let input = a.assembly().input;
+            let input = a.assembly().input_node();
             worst = worst.max((a.speed(input) - b.speed(input)).abs());
         }
         let (switches, full_switches) = (runs[0].switches(), runs[1].switches());

@@ -194,12 +194,12 @@ fn the_input_node_starts_at_the_initial_angle() {
             // initial state are rigid: node d turns speed(d) / speed(input) as fast).
             let mut sim = Simulator::new(&model, scenario.solver_options()).unwrap();
             sim.initialize_at(2000.0, mean, initial_angle).unwrap();
-            let input = sim.assembly().input;
+            let input = sim.assembly().input_node();
             assert!((sim.angle(input) - initial_angle).abs() <= 1e-12);
-            let ratio = |d: usize| sim.speed(d) / sim.speed(input);
-            let dofs = sim.assembly().dofs.len();
+            let ratio = |d| sim.speed(d) / sim.speed(input);
             relative.push(
-                (0..dofs)
+                sim.assembly()
+                    .nodes()
                     .map(|d| sim.angle(d) - ratio(d) * sim.angle(input))
                     .collect::<Vec<f64>>(),
             );
@@ -306,7 +306,8 @@ fn a_law_too_stiff_for_the_step_is_refused_with_its_residual() {
     let model = Model::from_toml_str(CHAIN, "model.toml").unwrap();
     let mut sim = Simulator::new(&model, driveline::transient::SolverOptions::default()).unwrap();
     sim.initialize(1000.0, 0.0).unwrap();
-    let (time, angle) = (sim.time(), sim.angle(0));
+    let first = sim.assembly().input_node();
+    let (time, angle) = (sim.time(), sim.angle(first));
     let error = sim.step_with(&Stiff).unwrap_err();
     let message = error.to_string();
     assert!(
@@ -320,7 +321,7 @@ fn a_law_too_stiff_for_the_step_is_refused_with_its_residual() {
         message.contains("0.0001"),
         "names the step's end time: {message}"
     );
-    assert_eq!((sim.time(), sim.angle(0)), (time, angle));
+    assert_eq!((sim.time(), sim.angle(first)), (time, angle));
 }
 
 /// The FMU's input derivatives (FMI 2 `fmi2SetRealInputDerivatives`): a master that gives the
@@ -367,7 +368,7 @@ fn input_derivatives_raise_the_order_of_the_coupling() {
         for _ in 0..per_sample {
             reference.step_with(&Exact(&u[0])).unwrap();
         }
-        expected.push(reference.speed(0));
+        expected.push(reference.speed(reference.assembly().input_node()));
     }
     let run = |h: f64, order: usize| {
         let mut fmu = Slave::new(model.clone());

@@ -32,14 +32,6 @@ struct Run {
     configuration: String,
 }
 
-fn dof(sim: &Simulator, name: &str) -> usize {
-    sim.assembly()
-        .dofs
-        .iter()
-        .position(|d| d.name == name)
-        .unwrap()
-}
-
 fn run(kind: SolverKind, rpm: f64, torque: impl Fn(f64) -> f64, duration: f64) -> Run {
     let model = car();
     let options = SolverOptions {
@@ -50,11 +42,11 @@ fn run(kind: SolverKind, rpm: f64, torque: impl Fn(f64) -> f64, duration: f64) -
     let mut sim = Simulator::new(&model, options).unwrap();
     sim.track_energy(true);
     sim.initialize(rpm, torque(0.0)).unwrap();
-    let (fly, veh) = (dof(&sim, "flywheel"), dof(&sim, "vehicle"));
     let asm = sim.assembly();
+    let (fly, veh) = (asm.node("flywheel").unwrap(), asm.node("vehicle").unwrap());
     // Rigid-body speeds at t = 0 (every node at the speed of the input's rotation).
     let v0 = sim.speed(veh);
-    let ratios: Vec<f64> = (0..asm.dofs.len()).map(|i| sim.speed(i) / v0).collect();
+    let ratios: Vec<f64> = asm.nodes().map(|i| sim.speed(i) / v0).collect();
     let equivalent_mass: f64 = asm
         .mass_full
         .iter()
@@ -65,7 +57,7 @@ fn run(kind: SolverKind, rpm: f64, torque: impl Fn(f64) -> f64, duration: f64) -
         .iter()
         .filter_map(|e| match e {
             driveline::model::Element::Drag(d) => {
-                let r = |n: &str| ratios[dof(&sim, n)];
+                let r = |n: &str| ratios[asm.node(n).unwrap().index()];
                 let rel = match d.nodes.as_slice() {
                     [a, b] => r(a) - r(b),
                     [a] => r(a),

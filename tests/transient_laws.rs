@@ -50,14 +50,19 @@ fn backlash_free_vibration_period_matches_the_closed_form() {
         let mut sim = Simulator::new(&model, options(kind, step)).unwrap();
         // Static deflection under k (phi0 - half), then released at rest (torque 0).
         sim.initialize(0.0, k * (phi0 - half)).unwrap();
-        assert!((sim.angle(0) - phi0).abs() < 1e-12, "{}", sim.angle(0));
-        assert_eq!(sim.speed(0), 0.0);
+        let first = sim.assembly().input_node();
+        assert!(
+            (sim.angle(first) - phi0).abs() < 1e-12,
+            "{}",
+            sim.angle(first)
+        );
+        assert_eq!(sim.speed(first), 0.0);
         let mut crossings = Vec::new();
-        let mut prev = sim.angle(0);
+        let mut prev = sim.angle(first);
         for _ in 0..(0.5 / step) as usize {
             let t0 = sim.time();
             sim.step(0.0).unwrap();
-            let now = sim.angle(0);
+            let now = sim.angle(first);
             // Upward zero crossings lie in the gap, where the motion is uniform: linear
             // interpolation is exact there.
             if prev < 0.0 && now >= 0.0 {
@@ -121,6 +126,8 @@ fn clutch_hysteresis_cycle_dissipates_the_loop_area() {
     let model = Model::from_toml_str(CLUTCH, "clutch.toml").unwrap();
     let step = 1e-4;
     let mut sim = Simulator::new(&model, options(SolverKind::Full, step)).unwrap();
+    let clutch = sim.assembly().element("clutch").unwrap();
+    let clutch = sim.assembly().coupling(clutch).unwrap();
     sim.track_energy(true);
     sim.initialize(0.0, 0.0).unwrap();
     let torque = |t: f64| 40.0 * (2.0 * std::f64::consts::PI * t).sin();
@@ -135,7 +142,7 @@ fn clutch_hysteresis_cycle_dissipates_the_loop_area() {
             e0 = sim.energy().hysteresis;
         }
         if k + 1 >= start {
-            let (g, _) = sim.measure(0);
+            let (g, _) = sim.measure(clutch);
             lo = lo.min(g);
             hi = hi.max(g);
             let s = sim.configuration().states[0];

@@ -48,7 +48,7 @@ fn run(kind: SolverKind, step: f64, duration: f64) -> Vec<Vec<f64>> {
     for k in 1..=steps {
         sim.step(10.0).unwrap();
         if k % every == 0 {
-            out.push((0..3).map(|d| sim.speed(d)).collect());
+            out.push(sim.assembly().nodes().map(|d| sim.speed(d)).collect());
         }
     }
     out

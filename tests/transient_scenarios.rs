@@ -1,6 +1,7 @@
 //! Scenario-level checks: energy balance, truncated pseudo-modal vs full, surging frequency,
 //! bit-exact replay, and the error messages of bad scenario files.
 
+use driveline::assembly::Assembly;
 use driveline::model::Model;
 use driveline::transient::{self, Scenario, Simulator, SimulatorState, SolverKind};
 use std::path::PathBuf;
@@ -38,8 +39,8 @@ fn energy_balance_of_the_tip_in() {
         if at_ends {
             sim.set_torque(ex.torque(
                 0.0,
-                sim.angle(sim.assembly().input),
-                sim.speed(sim.assembly().input),
+                sim.angle(sim.assembly().input_node()),
+                sim.speed(sim.assembly().input_node()),
             ))
             .unwrap();
         }
@@ -50,8 +51,8 @@ fn energy_balance_of_the_tip_in() {
             } else {
                 let t = ex.torque(
                     sim.time(),
-                    sim.angle(sim.assembly().input),
-                    sim.speed(sim.assembly().input),
+                    sim.angle(sim.assembly().input_node()),
+                    sim.speed(sim.assembly().input_node()),
                 );
                 sim.step(t).unwrap();
             }
@@ -168,9 +169,10 @@ fn snapshot_restore_replays_bit_exactly_and_corrupt_buffers_are_rejected() {
     let drive = |sim: &mut Simulator, n: usize| -> Vec<f64> {
         (0..n)
             .map(|_| {
-                let t = ex.torque(sim.time(), sim.angle(0), sim.speed(0));
+                let input = sim.assembly().input_node();
+                let t = ex.torque(sim.time(), sim.angle(input), sim.speed(input));
                 sim.step(t).unwrap();
-                sim.speed(0)
+                sim.speed(input)
             })
             .collect()
     };
@@ -279,7 +281,7 @@ fn an_engine_torque_inside_the_clutch_preload_band_starts_settled() {
     // iteration that alternates between its drive and coast sides and starts from the last one
     // would put -1131 N·m through the clutch at 0 N·m, the coast stop pins).
     let model = Model::from_path(&example("compact_fwd_car.toml")).unwrap();
-    let clutch = model.element_index("clutch").unwrap();
+    let clutch = Assembly::new(&model).unwrap().element("clutch").unwrap();
     // Inside the idle stages: at most the preload, the hysteresis and the idle spring at the
     // end of the longer idle stage.
     let bound = 4.0 + 2.0 + 18.0 * 0.0524;

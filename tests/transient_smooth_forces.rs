@@ -46,11 +46,14 @@ fn run(kind: SolverKind, steps: usize) -> (Vec<f64>, Vec<f64>) {
     };
     let mut sim = Simulator::new(&model, options).unwrap();
     sim.initialize(2000.0, 0.0).unwrap();
-    let start = (0..NODES).map(|i| sim.speed(i)).collect();
+    let start = sim.assembly().nodes().map(|i| sim.speed(i)).collect();
     for _ in 0..steps {
         sim.step(0.0).unwrap();
     }
-    (start, (0..NODES).map(|i| sim.speed(i)).collect())
+    (
+        start,
+        sim.assembly().nodes().map(|i| sim.speed(i)).collect(),
+    )
 }
 
 #[test]

@@ -66,6 +66,10 @@ fn fmu_steps_like_the_native_simulator() {
 
     let mut sim = Simulator::new(&model, SolverOptions::default()).unwrap();
     sim.initialize(rpm, 0.0).unwrap();
+    let outputs: Vec<_> = outputs
+        .into_iter()
+        .map(|(r, n)| (r, sim.assembly().node(&model.nodes[n].name).unwrap()))
+        .collect();
     let h = 1e-3;
     let mut worst: f64 = 0.0;
     for k in 0..500 {

@@ -175,7 +175,66 @@ pub struct Assembly {
     pub reduced_owner: Vec<usize>,
 }
 
+/// A node of the assembly (one full coordinate, in [`Assembly::dofs`]' order), as
+/// [`Assembly::node`] finds it by name.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub struct NodeId(pub(crate) usize);
+
+/// An element of the model (in [`Assembly::element_names`]' order), as [`Assembly::element`]
+/// finds it by name.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub struct ElementId(pub(crate) usize);
+
+/// A coupling of the assembly (one linear measure and its law, in [`Assembly::couplings`]'
+/// order), as [`Assembly::coupling`] finds it for an element.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub struct CouplingId(pub(crate) usize);
+
+macro_rules! index_of {
+    ($($id:ident),+) => {$(
+        impl $id {
+            /// Its position in the assembly's list.
+            pub fn index(self) -> usize {
+                self.0
+            }
+        }
+    )+};
+}
+index_of!(NodeId, ElementId, CouplingId);
+
 impl Assembly {
+    /// The node called `name`.
+    pub fn node(&self, name: &str) -> Option<NodeId> {
+        self.dofs.iter().position(|d| d.name == name).map(NodeId)
+    }
+
+    /// Every node, in order.
+    pub fn nodes(&self) -> impl Iterator<Item = NodeId> + use<> {
+        (0..self.dofs.len()).map(NodeId)
+    }
+
+    /// The node the input torque acts on.
+    pub fn input_node(&self) -> NodeId {
+        NodeId(self.input)
+    }
+
+    /// The element called `name`.
+    pub fn element(&self, name: &str) -> Option<ElementId> {
+        self.element_names
+            .iter()
+            .position(|n| n == name)
+            .map(ElementId)
+    }
+
+    /// The first coupling of `element` (a shaft has one per segment; a rigid element none).
+    pub fn coupling(&self, element: ElementId) -> Option<CouplingId> {
+        let first = self.couplings.partition_point(|c| c.element < element.0);
+        self.couplings
+            .get(first)
+            .filter(|c| c.element == element.0)
+            .map(|_| CouplingId(first))
+    }
+
     /// Assembles a validated model.
     pub fn new(model: &Model) -> Result<Assembly, AssemblyError> {
         let mut dofs: Vec<Dof> = model

@@ -16,6 +16,7 @@ use super::unit::{
     split_step, variable,
 };
 use super::variables::{Binding, Causality, Param, VarType, VariableTable, apply_parameters};
+use crate::assembly::{ElementId, NodeId};
 use crate::engine::{Engine, OperatingPoint};
 use crate::model::Model;
 use crate::snapshot::{Kind, Writer};
@@ -52,7 +53,7 @@ pub struct Slave {
     /// communication step ([`Slave::set_input_derivatives`]).
     input_derivatives: [[f64; 2]; 2],
     /// Work space of [`Slave::get`]: the coordinates of the speeds read and their values.
-    speed_dofs: Vec<usize>,
+    speed_dofs: Vec<NodeId>,
     speeds: Vec<f64>,
     /// The simulator state at the start of the current communication step, restored when the
     /// step fails (so that a failed step leaves the slave where it was).
@@ -288,7 +289,7 @@ impl Slave {
                 self.param_value(&Param::InitialAngle),
             )?;
             if let Some(law) = Self::input_law(self.engine.as_ref(), inputs, 0.0) {
-                let input = sim.assembly().input;
+                let input = sim.assembly().input_node();
                 sim.set_torque(law.torque(0.0, sim.angle(input), sim.speed(input)))?;
             }
             self.law_inputs = Some([inputs[0][0], inputs[1][0]]);
@@ -385,7 +386,7 @@ impl Unit for Slave {
         for &vr in &vrs[..n] {
             if let Binding::Speed(d) | Binding::Velocity(d) = variable(&self.table, vr, ty)?.binding
             {
-                dofs.push(d);
+                dofs.push(NodeId(d));
             }
         }
         let mut speeds = std::mem::take(&mut self.speeds);
@@ -405,8 +406,8 @@ impl Unit for Slave {
                 Binding::Speed(_) | Binding::Velocity(_) => {
                     next_speed.next().copied().unwrap_or(f64::NAN)
                 }
-                Binding::Angle(d) => self.ensure_simulator()?.angle(d),
-                Binding::Torque(e) => self.ensure_simulator()?.element_output(e),
+                Binding::Angle(d) => self.ensure_simulator()?.angle(NodeId(d)),
+                Binding::Torque(e) => self.ensure_simulator()?.element_output(ElementId(e)),
                 // Inputs and parameters as set (the engine FMU's bindings are not in a
                 // driveline's table).
                 _ => self.values[vr as usize],
@@ -550,7 +551,7 @@ impl Unit for Slave {
         {
             // The inputs changed at this communication point: the torque at its start is the
             // law's at the new inputs.
-            let input = sim.assembly().input;
+            let input = sim.assembly().input_node();
             if let Err(source) =
                 sim.set_torque(law.torque(from, sim.angle(input), sim.speed(input)))
             {

@@ -41,7 +41,7 @@ pub use step::TorqueLaw;
 pub use summary::RunSummary;
 use switching::mechanical_energy;
 
-use crate::assembly::{Assembly, AssemblyError, LawSpec};
+use crate::assembly::{Assembly, AssemblyError, CouplingId, ElementId, LawSpec, NodeId};
 use crate::laws::{self, Configuration, State};
 use crate::model::Model;
 use basis::{Basis, Coordinates, Operator, Retained, SmoothSource};
@@ -338,7 +338,7 @@ pub struct Simulator {
 /// the basis in AVX2 where the processor has it, the same numbers).
 struct Speeds<'a> {
     simulator: &'a mut Simulator,
-    dofs: &'a [usize],
+    dofs: &'a [NodeId],
     out: &'a mut [f64],
 }
 
@@ -632,22 +632,20 @@ impl Simulator {
         self.steps
     }
 
-    /// Angle (rad) or displacement (m) of a full coordinate ([`Assembly::dofs`]).
-    #[track_caller]
-    pub fn angle(&self, dof: usize) -> f64 {
-        self.full_value(dof, &self.q, true)
+    /// Angle (rad) or displacement (m) of a node.
+    pub fn angle(&self, node: NodeId) -> f64 {
+        self.full_value(node.0, &self.q, true)
     }
 
-    /// Speed (rad/s) or velocity (m/s) of a full coordinate.
-    #[track_caller]
-    pub fn speed(&self, dof: usize) -> f64 {
-        self.full_value(dof, &self.v, false)
+    /// Speed (rad/s) or velocity (m/s) of a node.
+    pub fn speed(&self, node: NodeId) -> f64 {
+        self.full_value(node.0, &self.v, false)
     }
 
-    /// Speeds of the full coordinates `dofs` into `out`: [`Simulator::speed`] of each, the
-    /// same numbers, from one product with the basis for all of them (each speed alone is a
-    /// chain of dependent additions over the modes).
-    pub fn speeds(&mut self, dofs: &[usize], out: &mut [f64]) {
+    /// Speeds of the nodes `dofs` into `out`: [`Simulator::speed`] of each, the same numbers,
+    /// from one product with the basis for all of them (each speed alone is a chain of
+    /// dependent additions over the modes).
+    pub fn speeds(&mut self, dofs: &[NodeId], out: &mut [f64]) {
         self.arch.dispatch(Speeds {
             simulator: self,
             dofs,
@@ -657,11 +655,11 @@ impl Simulator {
 
     /// [`Simulator::speeds`], inlined into [`Speeds::with_simd`].
     #[inline(always)]
-    fn speeds_in_place(&mut self, dofs: &[usize], out: &mut [f64]) {
+    fn speeds_in_place(&mut self, dofs: &[NodeId], out: &mut [f64]) {
         let mut velocities = std::mem::take(&mut self.ws.xd);
         self.to_full(&self.v, &mut velocities, false);
         for (o, &dof) in out.iter_mut().zip(dofs) {
-            *o = self.assembly.transform[dof]
+            *o = self.assembly.transform[dof.0]
                 .iter()
                 .map(|&(r, t)| t * velocities[r])
                 .sum();
@@ -671,16 +669,12 @@ impl Simulator {
 
     /// Torque of a model element, N·m (force, N, for translational springs and tyres); NaN for
     /// a rigid element. A shaft reports the torque of its first segment (at its first node).
-    #[track_caller]
-    pub fn element_output(&self, element: usize) -> f64 {
-        assert!(element < self.assembly.element_names.len(), "element index");
-        // Couplings are in element order: the element's first one by bisection.
-        let couplings = &self.assembly.couplings;
-        let first = couplings.partition_point(|c| c.element < element);
-        match couplings.get(first).filter(|c| c.element == element) {
-            Some(c) => {
+    pub fn element_output(&self, element: ElementId) -> f64 {
+        match self.assembly.coupling(element) {
+            Some(first) => {
+                let c = &self.assembly.couplings[first.0];
                 let (d, dd) = self.measure(first);
-                laws::force_in(&c.law, self.configuration().states[first], d, dd) * c.output_scale
+                laws::force_in(&c.law, self.configuration().states[first.0], d, dd) * c.output_scale
             }
             None => f64::NAN,
         }
@@ -688,7 +682,12 @@ impl Simulator {
 
     /// Measure and its rate of a coupling (pseudo-modal: with the static response of the
     /// dropped modes to the current torque and smooth forces).
-    pub fn measure(&self, coupling: usize) -> (f64, f64) {
+    pub fn measure(&self, coupling: CouplingId) -> (f64, f64) {
+        self.coupling_measure(coupling.0)
+    }
+
+    /// [`Simulator::measure`] of coupling number `coupling`.
+    pub(crate) fn coupling_measure(&self, coupling: usize) -> (f64, f64) {
         let b = &self.bases[self.current];
         let col = &b.measure[coupling * b.dim..(coupling + 1) * b.dim];
         (
@@ -1201,7 +1200,7 @@ mod tests {
         assert_eq!(halved.steps(), 0);
         assert!((halved.time() - 0.22).abs() < 1e-12, "{}", halved.time());
         let mut worst: f64 = 0.0;
-        for dof in 0..reference.assembly().dofs.len() {
+        for dof in reference.assembly().nodes() {
             let (a, b) = (reference.speed(dof), halved.speed(dof));
             worst = worst.max((a - b).abs() / a.abs().max(1.0));
         }
@@ -1267,11 +1266,11 @@ mod tests {
             let mut s = Simulator::new(&model, options).unwrap();
             rattle_for_0_3_s(&mut s);
             assert!(s.switches() > 10, "the load makes the gears rattle");
-            let dofs: Vec<usize> = (0..s.assembly().dofs.len()).collect();
+            let dofs: Vec<super::NodeId> = s.assembly().nodes().collect();
             let mut together = vec![0.0; dofs.len()];
             s.speeds(&dofs, &mut together);
             for (&dof, v) in dofs.iter().zip(&together) {
-                assert_eq!(v.to_bits(), s.speed(dof).to_bits(), "{solver:?} dof {dof}");
+                assert_eq!(v.to_bits(), s.speed(dof).to_bits(), "{solver:?} {dof:?}");
             }
             assert!(together.iter().any(|v| v.abs() > 100.0), "the engine turns");
         }

@@ -7,7 +7,7 @@
 use super::scenario::{ModalDamping, Scenario, SummaryKind};
 use super::summary::{Backout, MeshRattle, Named, Rattle, RunSummary, SpeedPhase, Surging};
 use super::{Simulator, SolverOptions, TransientError};
-use crate::assembly::LawSpec;
+use crate::assembly::{ElementId, LawSpec, NodeId};
 use crate::laws::{self, ClutchSide, MeshState, State};
 use crate::modal::{self, RIGID_BODY_HZ};
 use crate::model::{Model, NodeKind};
@@ -135,12 +135,12 @@ pub fn run(
     let record = |sim: &Simulator| -> Vec<f64> {
         let mut row = Vec::with_capacity(columns.len());
         row.push(sim.time());
-        row.extend((0..asm.dofs.len()).map(|d| sim.speed(d)));
-        row.extend(with_law.iter().map(|&e| sim.element_output(e)));
+        row.extend(asm.nodes().map(|d| sim.speed(d)));
+        row.extend(with_law.iter().map(|&e| sim.element_output(ElementId(e))));
         row.extend(
             rpm_nodes
                 .iter()
-                .map(|&i| sim.speed(i) * 30.0 / std::f64::consts::PI),
+                .map(|&i| sim.speed(NodeId(i)) * 30.0 / std::f64::consts::PI),
         );
         let cfg = sim.configuration();
         for &c in &clutches {
@@ -162,7 +162,7 @@ pub fn run(
             });
         }
         row.push(sim.engine_torque());
-        row.push(sim.angle(input));
+        row.push(sim.angle(NodeId(input)));
         row
     };
 
@@ -170,7 +170,7 @@ pub fn run(
     let total = (scenario.duration / dt).round() as u64;
     let every = (scenario.output_interval / dt).round() as u64;
     let from = scenario.summary.from.unwrap_or(ex.settled_after());
-    sim.set_torque(ex.torque(0.0, sim.angle(input), sim.speed(input)))?;
+    sim.set_torque(ex.torque(0.0, sim.angle(NodeId(input)), sim.speed(NodeId(input))))?;
     let mut rows = vec![record(&sim)];
     let mut peaks = vec![0.0f64; with_law.len()];
     // Rattle bookkeeping per backlash mesh: impacts, largest force, force of the episode.
@@ -188,7 +188,10 @@ pub fn run(
     let largest_road = |sim: &Simulator, load: (usize, f64)| {
         asm.road_loads
             .iter()
-            .map(|r| laws::road_load::force(r.rolling, r.aero, r.smoothing, sim.speed(r.dof)).abs())
+            .map(|r| {
+                laws::road_load::force(r.rolling, r.aero, r.smoothing, sim.speed(NodeId(r.dof)))
+                    .abs()
+            })
             .enumerate()
             .fold(
                 load,
@@ -197,7 +200,7 @@ pub fn run(
     };
     let initial_loads = with_law
         .iter()
-        .map(|&e| sim.element_output(e).abs())
+        .map(|&e| sim.element_output(ElementId(e)).abs())
         .enumerate()
         .fold((0, 0.0f64), |m, (i, f)| if f > m.1 { (i, f) } else { m });
     let mut largest_load = largest_road(&sim, initial_loads);
@@ -223,7 +226,7 @@ pub fn run(
         }
         largest_load = (0, 0.0);
         for (i, (p, &e)) in peaks.iter_mut().zip(&with_law).enumerate() {
-            let v = sim.element_output(e).abs();
+            let v = sim.element_output(ElementId(e)).abs();
             if v > *p {
                 *p = v;
             }
@@ -238,7 +241,7 @@ pub fn run(
                 let now = sim.configuration().states[c];
                 let open = State::Mesh(MeshState::Open);
                 if now != open {
-                    let (d, dd) = sim.measure(c);
+                    let (d, dd) = sim.coupling_measure(c);
                     let f = laws::force(&asm.couplings[c].law, d, dd).abs();
                     if previous[m] == open && counting {
                         impacts[m] += 1;

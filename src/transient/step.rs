@@ -329,8 +329,9 @@ impl Simulator {
             return self.advance(simd, h, nominal, self.checked(law.torque(end, 0.0, 0.0))?);
         }
         let acceleration = self.full_value(input, &self.a, false);
-        let speed = self.speed(input);
-        let predicted = self.angle(input) + h * speed + 0.5 * h * h * acceleration;
+        let speed = self.full_value(input, &self.v, false);
+        let predicted =
+            self.full_value(input, &self.q, true) + h * speed + 0.5 * h * h * acceleration;
         let tolerance = EXCITATION_TOLERANCE * law.magnitude(end);
         let mut torque = self.checked(law.torque(end, predicted, speed + h * acceleration))?;
         let mut residual = f64::NAN;

@@ -151,7 +151,7 @@ impl Simulator {
         let b = &self.bases[self.current];
         let d = b.dim;
         let col = &b.measure[coupling * d..(coupling + 1) * d];
-        let (value, rate) = self.measure(coupling);
+        let (value, rate) = self.coupling_measure(coupling);
         let piece = laws::piece(
             &self.assembly.couplings[coupling].law,
             b.config.states[coupling],
@@ -191,7 +191,7 @@ impl Simulator {
     /// `position`, sets the measure there by the same direction; returns the kinetic energy
     /// taken out.
     pub(super) fn stop_measure(&mut self, coupling: usize, position: Option<f64>) -> f64 {
-        let (value, rate) = self.measure(coupling);
+        let (value, rate) = self.coupling_measure(coupling);
         let b = &self.bases[self.current];
         let d = b.dim;
         let col = &b.measure[coupling * d..(coupling + 1) * d];
@@ -269,7 +269,7 @@ impl Simulator {
             let mut xd1 = std::mem::take(&mut self.ws.xd_projected);
             self.to_full(&self.q, &mut x, true);
             self.to_full(&self.v, &mut xd, false);
-            let (before, rate_before) = target.unwrap_or_else(|| self.measure(coupling));
+            let (before, rate_before) = target.unwrap_or_else(|| self.coupling_measure(coupling));
             self.enter(&key)?;
             self.set_full_state(&x[..n], &xd[..n]);
             // Energy the plain M-orthogonal projection leaves out (in the linear pieces of
@@ -291,7 +291,7 @@ impl Simulator {
             // large and, repeated at every switch of a chattering mesh, pumps energy in:
             // only the part of it that does not raise the kinetic + strain energy above
             // the state's before the switch is applied.
-            let (after, rate_after) = self.measure(coupling);
+            let (after, rate_after) = self.coupling_measure(coupling);
             let b = &self.bases[self.current];
             let d = b.dim;
             let col = &b.measure[coupling * d..(coupling + 1) * d];
