@@ -18,6 +18,7 @@ if ! has_libclang; then
     sudo=""
     if [ "$(id -u)" -ne 0 ]; then sudo="sudo"; fi
     echo "installing libclang-dev (bindgen of the FMI headers)" >&2
+    export DEBIAN_FRONTEND=noninteractive
     $sudo apt-get install -y --no-install-recommends libclang-dev >/dev/null \
         || { $sudo apt-get update >/dev/null && $sudo apt-get install -y --no-install-recommends libclang-dev >/dev/null; } \
         || { echo "error: libclang is needed (Debian: apt-get install libclang-dev)" >&2; exit 1; }
