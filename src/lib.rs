@@ -24,6 +24,7 @@ pub mod model;
 pub mod signal;
 pub mod snapshot;
 pub mod transient;
+pub mod vehicle;
 
 pub use assembly::{Assembly, CouplingId, ElementId, NodeId};
 pub use error::{Error, Result};

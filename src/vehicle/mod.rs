@@ -1,0 +1,530 @@
+//! The longitudinal vehicle that a driveline cut at its wheel hubs drives: per wheel a slip
+//! tyre (Pacejka's Magic Formula, pure longitudinal slip) with first-order slip relaxation,
+//! and the vehicle body with aerodynamic drag, rolling resistance, grade and longitudinal load
+//! transfer.
+//!
+//! **Slip relaxation.** Each tyre's transient slip `kappa'` follows Pacejka's single contact
+//! point model (Pacejka, *Tire and Vehicle Dynamics*, 3rd ed., 2012, section 7.2.2):
+//! `sigma d(kappa')/dt + |V_x| kappa' = omega R - V_x` (the longitudinal deflection of the
+//! contact patch is `u = sigma kappa'`), and the force is the Magic Formula at `kappa'`. It is
+//! written in the slip velocity, not in `kappa = (omega R - V_x) / |V_x|`, so it stays
+//! well-posed at and through standstill: there the patch is a spring of stiffness
+//! `C_kappa / sigma` and the equation has no division by the speed. Below `low_speed` a damper
+//! on the slip velocity is faded in (`k (1 + cos(pi |V_x| / V_low)) / 2`, the low-speed
+//! damping of Pacejka's section 8.6 / MF-Tyre's `k_Vlow0`) so that the undamped patch spring
+//! does not ring at standstill.
+//!
+//! **Loads.** `D = mu F_z` and `B = K_kappa / (C D)` with `K_kappa = c_kappa F_z`: `B` does not
+//! depend on the load, so each force is its load times a function of its slip, and the load
+//! transfer `m a h / L` (the acceleration `a` it depends on, linear in it) is solved exactly at
+//! every evaluation, not lagged.
+//!
+//! **Integration.** Classical Runge-Kutta of order 4 in internal steps of at most
+//! [`MAX_INTERNAL_STEP`], with the driven wheels' speeds given at the start and end of each
+//! call (linear in between). The fastest motion it resolves is the undriven wheel on its
+//! tyre's patch spring (`sqrt(R^2 C_kappa / (J sigma))`, some 30 Hz) and the slip relaxation
+//! (`|V_x| / sigma`, 200 1/s at 40 m/s for 0.2 m): both far inside RK4's stability bound at
+//! 1e-4 s.
+
+use std::f64::consts::PI;
+
+/// The longest internal step of [`Vehicle::advance`], s.
+pub const MAX_INTERNAL_STEP: f64 = 1e-4;
+
+/// Speed below which rolling resistance fades to zero with `tanh(v / ROLLING_SMOOTHING)`, m/s.
+pub const ROLLING_SMOOTHING: f64 = 0.05;
+
+/// Pacejka's Magic Formula for the pure longitudinal force.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct MagicFormula {
+    /// Shape factor `C`.
+    pub shape: f64,
+    /// Peak friction coefficient `mu` (`D = mu F_z`).
+    pub friction: f64,
+    /// Longitudinal slip stiffness per unit load `c_kappa` (`K_kappa = c_kappa F_z`), 1/unit slip.
+    pub slip_stiffness: f64,
+    /// Curvature factor `E` (at most 1).
+    pub curvature: f64,
+}
+
+impl MagicFormula {
+    /// `B = c_kappa / (C mu)`.
+    fn stiffness_factor(&self) -> f64 {
+        self.slip_stiffness / (self.shape * self.friction)
+    }
+
+    /// Force per unit load at slip `kappa`: `mu sin(C atan(B k - E (B k - atan(B k))))`.
+    pub fn normalized(&self, kappa: f64) -> f64 {
+        let bk = self.stiffness_factor() * kappa;
+        self.friction * (self.shape * (bk - self.curvature * (bk - bk.atan())).atan()).sin()
+    }
+
+    /// The longitudinal force at slip `kappa` and load `fz`, N.
+    pub fn force(&self, kappa: f64, fz: f64) -> f64 {
+        fz * self.normalized(kappa)
+    }
+
+    /// The slip on the rising branch (below the peak) at which the force per unit load is
+    /// `ratio`; None above the peak.
+    pub fn slip_of(&self, ratio: f64) -> Option<f64> {
+        // The peak: C atan(...) = pi/2, i.e. B k - E (B k - atan(B k)) = tan(pi / (2 C)).
+        let target = (PI / (2.0 * self.shape)).tan();
+        let b = self.stiffness_factor();
+        let inner = |k: f64| b * k - self.curvature * (b * k - (b * k).atan());
+        let (mut low, mut high) = (0.0, 1.0 / b);
+        while inner(high) < target {
+            high *= 2.0;
+        }
+        for _ in 0..200 {
+            let mid = 0.5 * (low + high);
+            if inner(mid) < target {
+                low = mid
+            } else {
+                high = mid
+            }
+        }
+        let peak = high;
+        if ratio.abs() > self.normalized(peak) {
+            return None;
+        }
+        let (mut low, mut high) = (0.0, peak);
+        for _ in 0..200 {
+            let mid = 0.5 * (low + high);
+            if self.normalized(mid) < ratio.abs() {
+                low = mid
+            } else {
+                high = mid
+            }
+        }
+        Some(0.5 * (low + high) * ratio.signum())
+    }
+}
+
+/// One tyre.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Tyre {
+    /// Its longitudinal force law.
+    pub formula: MagicFormula,
+    /// Rolling radius `R`, m.
+    pub radius: f64,
+    /// Relaxation length `sigma`, m.
+    pub relaxation_length: f64,
+    /// Rolling resistance coefficient (force per unit load).
+    pub rolling_resistance: f64,
+}
+
+/// An axle of two equal wheels.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Axle {
+    /// Whether the driveline turns it (its wheel speeds are inputs); an undriven axle's wheels
+    /// roll on their own inertia.
+    pub driven: bool,
+    /// The tyre of both wheels.
+    pub tyre: Tyre,
+    /// Rotary inertia of one wheel with its tyre and brake, kg·m² (undriven axles).
+    pub wheel_inertia: f64,
+}
+
+/// The vehicle: body, axles and air.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct VehicleSpec {
+    /// Mass, kg.
+    pub mass: f64,
+    /// Wheelbase `L`, m.
+    pub wheelbase: f64,
+    /// Distance of the centre of gravity behind the front axle, m.
+    pub cg_to_front: f64,
+    /// Height of the centre of gravity `h`, m.
+    pub cg_height: f64,
+    /// Drag area `C_d A`, m².
+    pub drag_area: f64,
+    /// Air density, kg/m³.
+    pub air_density: f64,
+    /// Gravity, m/s².
+    pub gravity: f64,
+    /// Front axle.
+    pub front: Axle,
+    /// Rear axle.
+    pub rear: Axle,
+    /// Below this speed the low-speed damping fades in, m/s.
+    pub low_speed: f64,
+    /// Low-speed damping at standstill per unit of slip stiffness (s/m): the damper's
+    /// coefficient is this times `C_kappa` at a quarter of the weight, N·s/m.
+    pub low_speed_damping: f64,
+}
+
+/// The four wheels in the order front left, front right, rear left, rear right.
+pub const WHEELS: usize = 4;
+
+/// The state: body speed and position, each tyre's transient slip, each wheel's speed
+/// (the driven ones as last given).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct VehicleState {
+    /// Longitudinal velocity, m/s.
+    pub velocity: f64,
+    /// Position, m.
+    pub position: f64,
+    /// Transient slip `kappa'` of each tyre.
+    pub slip: [f64; WHEELS],
+    /// Wheel speeds, rad/s.
+    pub wheel_speed: [f64; WHEELS],
+}
+
+/// What the body and tyres give at one state.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Forces {
+    /// Each tyre's longitudinal force, N.
+    pub fx: [f64; WHEELS],
+    /// Each tyre's normal load, N.
+    pub fz: [f64; WHEELS],
+    /// Aerodynamic drag, N (opposing the motion).
+    pub drag: f64,
+    /// Rolling resistance, N (opposing the motion).
+    pub rolling: f64,
+    /// Grade force `m g sin(grade)`, N (pulling back uphill).
+    pub grade: f64,
+    /// Body acceleration, m/s².
+    pub acceleration: f64,
+}
+
+/// A vehicle in motion.
+#[derive(Debug, Clone)]
+pub struct Vehicle {
+    spec: VehicleSpec,
+    state: VehicleState,
+    time: f64,
+}
+
+impl Vehicle {
+    /// A vehicle at `velocity` (m/s) with every wheel rolling without slip.
+    pub fn new(spec: VehicleSpec, velocity: f64) -> Vehicle {
+        let axle = |w: usize| if w < 2 { &spec.front } else { &spec.rear };
+        let wheel_speed = std::array::from_fn(|w| velocity / axle(w).tyre.radius);
+        Vehicle {
+            spec,
+            state: VehicleState {
+                velocity,
+                position: 0.0,
+                slip: [0.0; WHEELS],
+                wheel_speed,
+            },
+            time: 0.0,
+        }
+    }
+
+    /// The specification.
+    pub fn spec(&self) -> &VehicleSpec {
+        &self.spec
+    }
+
+    /// The current state.
+    pub fn state(&self) -> &VehicleState {
+        &self.state
+    }
+
+    /// Time, s.
+    pub fn time(&self) -> f64 {
+        self.time
+    }
+
+    fn axle(&self, wheel: usize) -> &Axle {
+        if wheel < 2 {
+            &self.spec.front
+        } else {
+            &self.spec.rear
+        }
+    }
+
+    /// The forces at `state` on `grade` (rad).
+    pub fn forces(&self, state: &VehicleState, grade: f64) -> Forces {
+        let s = &self.spec;
+        let v = state.velocity;
+        let weight = s.mass * s.gravity;
+        let (static_front, static_rear) = (
+            weight * grade.cos() * (s.wheelbase - s.cg_to_front) / s.wheelbase,
+            weight * grade.cos() * s.cg_to_front / s.wheelbase,
+        );
+        // The grade's pull acts at the centre of gravity too: it moves load to the rear as an
+        // acceleration of g sin(grade) does.
+        let grade_force = weight * grade.sin();
+        // Each force is its load times its slip's function (B does not depend on the load),
+        // plus the low-speed damper, which does not scale with the load's transfer.
+        let unit: [f64; WHEELS] =
+            std::array::from_fn(|w| self.axle(w).tyre.formula.normalized(state.slip[w]));
+        let damper: [f64; WHEELS] = std::array::from_fn(|w| self.low_speed_force(w, state));
+        let drag = 0.5 * s.air_density * s.drag_area * v * v.abs();
+        // On the static loads (the transfer moves load between axles of equal coefficients).
+        let rolling = (s.front.tyre.rolling_resistance * static_front
+            + s.rear.tyre.rolling_resistance * static_rear)
+            * (v / ROLLING_SMOOTHING).tanh();
+        // Loads: front wheel (static_front - m (a + g sin) h / L) / 2, rear the opposite.
+        let transfer = s.mass * s.cg_height / s.wheelbase;
+        let (gf, gr) = (0.5 * (unit[0] + unit[1]), 0.5 * (unit[2] + unit[3]));
+        let sum_damper: f64 = damper.iter().sum();
+        let tilt = transfer * s.gravity * grade.sin();
+        // m a = (Ff0 - T (a + g sin)) gf + (Fr0 + T (a + g sin)) gr + damper - resistances.
+        let free = (static_front - tilt) * gf + (static_rear + tilt) * gr + sum_damper
+            - drag
+            - rolling
+            - grade_force;
+        let acceleration = free / (s.mass - transfer * (gr - gf));
+        let front_load = static_front - tilt - transfer * acceleration;
+        let rear_load = static_rear + tilt + transfer * acceleration;
+        let fz = [
+            0.5 * front_load,
+            0.5 * front_load,
+            0.5 * rear_load,
+            0.5 * rear_load,
+        ];
+        let fx = std::array::from_fn(|w| fz[w] * unit[w] + damper[w]);
+        Forces {
+            fx,
+            fz,
+            drag,
+            rolling,
+            grade: grade_force,
+            acceleration,
+        }
+    }
+
+    /// The low-speed damper's force of wheel `w`, N.
+    fn low_speed_force(&self, w: usize, state: &VehicleState) -> f64 {
+        let s = &self.spec;
+        let speed = state.velocity.abs();
+        if speed >= s.low_speed {
+            return 0.0;
+        }
+        let tyre = &self.axle(w).tyre;
+        let static_load = 0.25 * s.mass * s.gravity;
+        let c_kappa = tyre.formula.slip_stiffness * static_load;
+        let fade = 0.5 * (1.0 + (PI * speed / s.low_speed).cos());
+        s.low_speed_damping * c_kappa * fade * (state.wheel_speed[w] * tyre.radius - state.velocity)
+    }
+
+    /// The time derivative of `state` with the driven wheels at `driven` (rad/s).
+    fn derivative(&self, state: &VehicleState, driven: [f64; WHEELS], grade: f64) -> VehicleState {
+        let mut at = *state;
+        for (w, (speed, &given)) in at.wheel_speed.iter_mut().zip(&driven).enumerate() {
+            if self.axle(w).driven {
+                *speed = given;
+            }
+        }
+        let f = self.forces(&at, grade);
+        let v = at.velocity;
+        VehicleState {
+            velocity: f.acceleration,
+            position: v,
+            slip: std::array::from_fn(|w| {
+                let tyre = &self.axle(w).tyre;
+                (at.wheel_speed[w] * tyre.radius - v - v.abs() * at.slip[w])
+                    / tyre.relaxation_length
+            }),
+            wheel_speed: std::array::from_fn(|w| {
+                let axle = self.axle(w);
+                if axle.driven {
+                    0.0
+                } else {
+                    -f.fx[w] * axle.tyre.radius / axle.wheel_inertia
+                }
+            }),
+        }
+    }
+
+    /// Advances over `h` (s) with the driven wheels' speeds going linearly from `from` to `to`
+    /// (rad/s; entries of undriven wheels are ignored) on `grade` (rad).
+    pub fn advance(&mut self, h: f64, from: [f64; WHEELS], to: [f64; WHEELS], grade: f64) {
+        let n = (h / MAX_INTERNAL_STEP).ceil().max(1.0) as usize;
+        let dt = h / n as f64;
+        let at = |k: f64| -> [f64; WHEELS] {
+            std::array::from_fn(|w| from[w] + (to[w] - from[w]) * k / n as f64)
+        };
+        for i in 0..n {
+            let y = self.state;
+            let (u0, um, u1) = (at(i as f64), at(i as f64 + 0.5), at(i as f64 + 1.0));
+            let k1 = self.derivative(&y, u0, grade);
+            let k2 = self.derivative(&axpy(&y, 0.5 * dt, &k1), um, grade);
+            let k3 = self.derivative(&axpy(&y, 0.5 * dt, &k2), um, grade);
+            let k4 = self.derivative(&axpy(&y, dt, &k3), u1, grade);
+            let mut next = combine(&y, dt / 6.0, [&k1, &k2, &k2, &k3, &k3, &k4]);
+            for (w, (speed, &given)) in next.wheel_speed.iter_mut().zip(&u1).enumerate() {
+                if self.axle(w).driven {
+                    *speed = given;
+                }
+            }
+            self.state = next;
+        }
+        self.time += h;
+    }
+}
+
+/// `y + h k`, entry by entry.
+fn axpy(y: &VehicleState, h: f64, k: &VehicleState) -> VehicleState {
+    combine(y, h, [k])
+}
+
+/// `y + h (k_1 + k_2 + ...)`, entry by entry.
+fn combine<const N: usize>(y: &VehicleState, h: f64, ks: [&VehicleState; N]) -> VehicleState {
+    let sum = |f: &dyn Fn(&VehicleState) -> f64| ks.iter().map(|k| f(k)).sum::<f64>();
+    VehicleState {
+        velocity: y.velocity + h * sum(&|k| k.velocity),
+        position: y.position + h * sum(&|k| k.position),
+        slip: std::array::from_fn(|w| y.slip[w] + h * sum(&|k| k.slip[w])),
+        wheel_speed: std::array::from_fn(|w| y.wheel_speed[w] + h * sum(&|k| k.wheel_speed[w])),
+    }
+}
+
+/// The compact car of `examples/compact_fwd_car.toml` on 185/60 R15 tyres, front-wheel drive.
+pub fn compact_car() -> VehicleSpec {
+    let tyre = Tyre {
+        // Passenger-car tyre on dry asphalt: C 1.65, mu 1.1, slip stiffness 20 x F_z per unit
+        // slip, E 0.3 (reference values: C 1.6-1.7, mu 1.0-1.2, 15-25 x F_z, E 0-0.5).
+        formula: MagicFormula {
+            shape: 1.65,
+            friction: 1.1,
+            slip_stiffness: 20.0,
+            curvature: 0.3,
+        },
+        radius: 0.287,
+        // 0.2 m at nominal load (reference values 0.1-0.3 m).
+        relaxation_length: 0.2,
+        // 0.012 x the load: the car's road load of 150 N at 1270 kg.
+        rolling_resistance: 0.012,
+    };
+    VehicleSpec {
+        mass: 1270.0,
+        wheelbase: 2.58,
+        // 62 % of the weight on the front axle, as a front-engined FWD car.
+        cg_to_front: 0.38 * 2.58,
+        cg_height: 0.55,
+        // C_d A = 0.32 x 2.0 m², as the driveline model's road load.
+        drag_area: 0.64,
+        air_density: 1.2,
+        gravity: 9.81,
+        front: Axle {
+            driven: true,
+            tyre,
+            wheel_inertia: 0.9,
+        },
+        rear: Axle {
+            driven: false,
+            tyre,
+            wheel_inertia: 0.9,
+        },
+        low_speed: 1.0,
+        low_speed_damping: 0.02,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Driven front wheels held at a constant speed: the car settles where the front tyres'
+    /// force balances drag and rolling resistance, at the slip the inverse of the formula gives
+    /// for that force per unit load.
+    #[test]
+    fn steady_drive_settles_at_the_slip_that_balances_the_resistances() {
+        let spec = compact_car();
+        let mut car = Vehicle::new(spec, 20.0);
+        let omega = 20.5 / spec.front.tyre.radius;
+        for _ in 0..20_000 {
+            car.advance(1e-3, [omega; WHEELS], [omega; WHEELS], 0.0);
+        }
+        let s = *car.state();
+        let f = car.forces(&s, 0.0);
+        assert!(f.acceleration.abs() < 1e-6, "settled: {}", f.acceleration);
+        let resist = f.drag + f.rolling - f.fx[2] - f.fx[3];
+        let front_load = f.fz[0] + f.fz[1];
+        let kappa = spec
+            .front
+            .tyre
+            .formula
+            .slip_of(resist / front_load)
+            .unwrap();
+        let rolled = (omega * spec.front.tyre.radius - s.velocity) / s.velocity;
+        eprintln!(
+            "v {} m/s, slip {} (formula {kappa}, kinematic {rolled})",
+            s.velocity, s.slip[0]
+        );
+        assert!((s.slip[0] - kappa).abs() < 1e-9 * kappa.abs().max(1e-3) + 1e-12);
+        assert!((s.slip[0] - rolled).abs() < 1e-9);
+    }
+
+    /// From standstill, the driven wheels spun up to 10 rad/s in 1 s: the car starts without
+    /// a singular value (the slip's equation has no division by the speed), its acceleration
+    /// stays below what the front tyres' friction allows, and it ends rolling at the wheels'
+    /// speed less the small slip that carries the resistances.
+    #[test]
+    fn the_standstill_start_is_regular() {
+        let spec = compact_car();
+        let mut car = Vehicle::new(spec, 0.0);
+        let front_share = (spec.wheelbase - spec.cg_to_front) / spec.wheelbase;
+        let grip = spec.front.tyre.formula.friction * spec.gravity * front_share;
+        let mut fastest: f64 = 0.0;
+        let w = |t: f64| 10.0 * t.min(1.0);
+        for k in 0..3000 {
+            let t = k as f64 * 1e-3;
+            car.advance(1e-3, [w(t); WHEELS], [w(t + 1e-3); WHEELS], 0.0);
+            let s = car.state();
+            assert!(s.velocity.is_finite() && s.slip.iter().all(|x| x.is_finite()));
+            fastest = fastest.max(car.forces(s, 0.0).acceleration.abs());
+        }
+        assert!(
+            fastest < grip,
+            "acceleration {fastest} m/s² within the grip {grip}"
+        );
+        let s = car.state();
+        let rolled = 10.0 * spec.front.tyre.radius;
+        assert!(
+            s.velocity < rolled && s.velocity > 0.99 * rolled,
+            "{} m/s",
+            s.velocity
+        );
+        assert!(s.slip[0] > 0.0 && s.slip[0] < 0.01, "slip {}", s.slip[0]);
+    }
+
+    /// The power the driven wheels give (the tyres' reaction torque times their speed) is the
+    /// body's and the undriven wheels' kinetic energy, the drag's, rolling resistance's and
+    /// slip's losses and the energy in the tyres' deflection, to the integration's error.
+    #[test]
+    fn the_power_balances() {
+        let spec = compact_car();
+        let mut car = Vehicle::new(spec, 5.0);
+        let (h, n) = (1e-4, 30_000);
+        let kinetic = |c: &Vehicle| {
+            let s = c.state();
+            0.5 * spec.mass * s.velocity * s.velocity
+                + 0.5
+                    * spec.rear.wheel_inertia
+                    * (s.wheel_speed[2].powi(2) + s.wheel_speed[3].powi(2))
+        };
+        let e0 = kinetic(&car);
+        let (mut input, mut lost) = (0.0, 0.0);
+        let power = |c: &Vehicle, omega: f64| {
+            let s = c.state();
+            let f = c.forces(s, 0.0);
+            let r = spec.front.tyre.radius;
+            let wheel_in = (f.fx[0] + f.fx[1]) * r * omega;
+            let resist = (f.drag + f.rolling) * s.velocity;
+            // Slip: each tyre's force times its slip velocity (the driven and undriven ones).
+            let slip: f64 = (0..WHEELS)
+                .map(|w| f.fx[w] * (s.wheel_speed[w] * r - s.velocity))
+                .sum();
+            (wheel_in, resist + slip)
+        };
+        let omega = |t: f64| 5.0 / spec.front.tyre.radius * (1.0 + 0.5 * t);
+        for k in 0..n {
+            let t = k as f64 * h;
+            let (p0, l0) = power(&car, omega(t));
+            car.advance(h, [omega(t); WHEELS], [omega(t + h); WHEELS], 0.0);
+            let (p1, l1) = power(&car, omega(t + h));
+            input += 0.5 * h * (p0 + p1);
+            lost += 0.5 * h * (l0 + l1);
+        }
+        let gained = kinetic(&car) - e0;
+        eprintln!("input {input} J, kinetic {gained} J, lost {lost} J");
+        // The trapezoidal rule's error over the samples, T h² max|P''| / 12, is below 1e-9 of
+        // the input here; RK4's own error is smaller still.
+        assert!((input - gained - lost).abs() < 1e-8 * input);
+    }
+}
