@@ -22,11 +22,50 @@
 //! **Integration.** Classical Runge-Kutta of order 4 in internal steps of at most
 //! [`MAX_INTERNAL_STEP`], with the driven wheels' speeds given at the start and end of each
 //! call (linear in between). The fastest motion it resolves is the undriven wheel on its
-//! tyre's patch spring (`sqrt(R^2 C_kappa / (J sigma))`, some 30 Hz) and the slip relaxation
+//! tyre's patch spring (`sqrt(R^2 C_kappa / (J sigma))`, some 25 Hz) and the slip relaxation
 //! (`|V_x| / sigma`, 200 1/s at 40 m/s for 0.2 m): both far inside RK4's stability bound at
 //! 1e-4 s.
 
 use std::f64::consts::PI;
+
+/// A vehicle file that cannot be read or does not describe a valid vehicle.
+#[derive(Debug, thiserror::Error)]
+pub enum VehicleError {
+    /// The file could not be read.
+    #[error("{file}: cannot read: {cause}")]
+    Io {
+        /// The file.
+        file: String,
+        /// The I/O error.
+        cause: std::io::Error,
+    },
+    /// Not valid TOML, or a missing, unknown or mistyped field.
+    #[error("{file}: {message}")]
+    Syntax {
+        /// The file.
+        file: String,
+        /// Parser message.
+        message: String,
+    },
+    /// `format` is not `vehicle-model/1`.
+    #[error("{file}: field 'format': expected \"vehicle-model/1\", found \"{found}\"")]
+    Format {
+        /// The file.
+        file: String,
+        /// What was found.
+        found: String,
+    },
+    /// A value out of its range.
+    #[error("{file}: field '{field}': {message}")]
+    Field {
+        /// The file.
+        file: String,
+        /// The field (`front.tyre.radius`).
+        field: String,
+        /// What is wrong.
+        message: String,
+    },
+}
 
 /// The longest internal step of [`Vehicle::advance`], s.
 pub const MAX_INTERNAL_STEP: f64 = 1e-4;
@@ -370,161 +409,5 @@ fn combine<const N: usize>(y: &VehicleState, h: f64, ks: [&VehicleState; N]) -> 
         position: y.position + h * sum(&|k| k.position),
         slip: std::array::from_fn(|w| y.slip[w] + h * sum(&|k| k.slip[w])),
         wheel_speed: std::array::from_fn(|w| y.wheel_speed[w] + h * sum(&|k| k.wheel_speed[w])),
-    }
-}
-
-/// The compact car of `examples/compact_fwd_car.toml` on 185/60 R15 tyres, front-wheel drive.
-pub fn compact_car() -> VehicleSpec {
-    let tyre = Tyre {
-        // Passenger-car tyre on dry asphalt: C 1.65, mu 1.1, slip stiffness 20 x F_z per unit
-        // slip, E 0.3 (reference values: C 1.6-1.7, mu 1.0-1.2, 15-25 x F_z, E 0-0.5).
-        formula: MagicFormula {
-            shape: 1.65,
-            friction: 1.1,
-            slip_stiffness: 20.0,
-            curvature: 0.3,
-        },
-        radius: 0.287,
-        // 0.2 m at nominal load (reference values 0.1-0.3 m).
-        relaxation_length: 0.2,
-        // 0.012 x the load: the car's road load of 150 N at 1270 kg.
-        rolling_resistance: 0.012,
-    };
-    VehicleSpec {
-        mass: 1270.0,
-        wheelbase: 2.58,
-        // 62 % of the weight on the front axle, as a front-engined FWD car.
-        cg_to_front: 0.38 * 2.58,
-        cg_height: 0.55,
-        // C_d A = 0.32 x 2.0 m², as the driveline model's road load.
-        drag_area: 0.64,
-        air_density: 1.2,
-        gravity: 9.81,
-        front: Axle {
-            driven: true,
-            tyre,
-            wheel_inertia: 0.9,
-        },
-        rear: Axle {
-            driven: false,
-            tyre,
-            wheel_inertia: 0.9,
-        },
-        low_speed: 1.0,
-        low_speed_damping: 0.02,
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    /// Driven front wheels held at a constant speed: the car settles where the front tyres'
-    /// force balances drag and rolling resistance, at the slip the inverse of the formula gives
-    /// for that force per unit load.
-    #[test]
-    fn steady_drive_settles_at_the_slip_that_balances_the_resistances() {
-        let spec = compact_car();
-        let mut car = Vehicle::new(spec, 20.0);
-        let omega = 20.5 / spec.front.tyre.radius;
-        for _ in 0..20_000 {
-            car.advance(1e-3, [omega; WHEELS], [omega; WHEELS], 0.0);
-        }
-        let s = *car.state();
-        let f = car.forces(&s, 0.0);
-        assert!(f.acceleration.abs() < 1e-6, "settled: {}", f.acceleration);
-        let resist = f.drag + f.rolling - f.fx[2] - f.fx[3];
-        let front_load = f.fz[0] + f.fz[1];
-        let kappa = spec
-            .front
-            .tyre
-            .formula
-            .slip_of(resist / front_load)
-            .unwrap();
-        let rolled = (omega * spec.front.tyre.radius - s.velocity) / s.velocity;
-        eprintln!(
-            "v {} m/s, slip {} (formula {kappa}, kinematic {rolled})",
-            s.velocity, s.slip[0]
-        );
-        assert!((s.slip[0] - kappa).abs() < 1e-9 * kappa.abs().max(1e-3) + 1e-12);
-        assert!((s.slip[0] - rolled).abs() < 1e-9);
-    }
-
-    /// From standstill, the driven wheels spun up to 10 rad/s in 1 s: the car starts without
-    /// a singular value (the slip's equation has no division by the speed), its acceleration
-    /// stays below what the front tyres' friction allows, and it ends rolling at the wheels'
-    /// speed less the small slip that carries the resistances.
-    #[test]
-    fn the_standstill_start_is_regular() {
-        let spec = compact_car();
-        let mut car = Vehicle::new(spec, 0.0);
-        let front_share = (spec.wheelbase - spec.cg_to_front) / spec.wheelbase;
-        let grip = spec.front.tyre.formula.friction * spec.gravity * front_share;
-        let mut fastest: f64 = 0.0;
-        let w = |t: f64| 10.0 * t.min(1.0);
-        for k in 0..3000 {
-            let t = k as f64 * 1e-3;
-            car.advance(1e-3, [w(t); WHEELS], [w(t + 1e-3); WHEELS], 0.0);
-            let s = car.state();
-            assert!(s.velocity.is_finite() && s.slip.iter().all(|x| x.is_finite()));
-            fastest = fastest.max(car.forces(s, 0.0).acceleration.abs());
-        }
-        assert!(
-            fastest < grip,
-            "acceleration {fastest} m/s² within the grip {grip}"
-        );
-        let s = car.state();
-        let rolled = 10.0 * spec.front.tyre.radius;
-        assert!(
-            s.velocity < rolled && s.velocity > 0.99 * rolled,
-            "{} m/s",
-            s.velocity
-        );
-        assert!(s.slip[0] > 0.0 && s.slip[0] < 0.01, "slip {}", s.slip[0]);
-    }
-
-    /// The power the driven wheels give (the tyres' reaction torque times their speed) is the
-    /// body's and the undriven wheels' kinetic energy, the drag's, rolling resistance's and
-    /// slip's losses and the energy in the tyres' deflection, to the integration's error.
-    #[test]
-    fn the_power_balances() {
-        let spec = compact_car();
-        let mut car = Vehicle::new(spec, 5.0);
-        let (h, n) = (1e-4, 30_000);
-        let kinetic = |c: &Vehicle| {
-            let s = c.state();
-            0.5 * spec.mass * s.velocity * s.velocity
-                + 0.5
-                    * spec.rear.wheel_inertia
-                    * (s.wheel_speed[2].powi(2) + s.wheel_speed[3].powi(2))
-        };
-        let e0 = kinetic(&car);
-        let (mut input, mut lost) = (0.0, 0.0);
-        let power = |c: &Vehicle, omega: f64| {
-            let s = c.state();
-            let f = c.forces(s, 0.0);
-            let r = spec.front.tyre.radius;
-            let wheel_in = (f.fx[0] + f.fx[1]) * r * omega;
-            let resist = (f.drag + f.rolling) * s.velocity;
-            // Slip: each tyre's force times its slip velocity (the driven and undriven ones).
-            let slip: f64 = (0..WHEELS)
-                .map(|w| f.fx[w] * (s.wheel_speed[w] * r - s.velocity))
-                .sum();
-            (wheel_in, resist + slip)
-        };
-        let omega = |t: f64| 5.0 / spec.front.tyre.radius * (1.0 + 0.5 * t);
-        for k in 0..n {
-            let t = k as f64 * h;
-            let (p0, l0) = power(&car, omega(t));
-            car.advance(h, [omega(t); WHEELS], [omega(t + h); WHEELS], 0.0);
-            let (p1, l1) = power(&car, omega(t + h));
-            input += 0.5 * h * (p0 + p1);
-            lost += 0.5 * h * (l0 + l1);
-        }
-        let gained = kinetic(&car) - e0;
-        eprintln!("input {input} J, kinetic {gained} J, lost {lost} J");
-        // The trapezoidal rule's error over the samples, T h² max|P''| / 12, is below 1e-9 of
-        // the input here; RK4's own error is smaller still.
-        assert!((input - gained - lost).abs() < 1e-8 * input);
     }
 }

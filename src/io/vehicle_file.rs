@@ -1,0 +1,186 @@
+//! The vehicle file (`format = "vehicle-model/1"`, TOML): read and validated into a
+//! [`VehicleSpec`], with errors that name the file and the field.
+
+use crate::model::toml_syntax_message;
+use crate::vehicle::{Axle, MagicFormula, Tyre, VehicleError, VehicleSpec};
+use serde::Deserialize;
+use std::path::Path;
+
+/// The format string of a vehicle file.
+pub const FORMAT: &str = "vehicle-model/1";
+
+/// The compact car's vehicle, embedded as the default.
+pub const DEFAULT_VEHICLE_TOML: &str = include_str!("../../examples/compact_fwd_car_vehicle.toml");
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct Raw {
+    format: String,
+    #[serde(default)]
+    name: String,
+    mass: f64,
+    wheelbase: f64,
+    cg_to_front: f64,
+    cg_height: f64,
+    drag_area: f64,
+    #[serde(default = "default_air_density")]
+    air_density: f64,
+    #[serde(default = "default_gravity")]
+    gravity: f64,
+    low_speed: f64,
+    low_speed_damping: f64,
+    front: RawAxle,
+    rear: RawAxle,
+}
+
+fn default_air_density() -> f64 {
+    1.2
+}
+
+fn default_gravity() -> f64 {
+    9.81
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawAxle {
+    driven: bool,
+    wheel_inertia: f64,
+    tyre: RawTyre,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawTyre {
+    radius: f64,
+    relaxation_length: f64,
+    rolling_resistance: f64,
+    shape: f64,
+    friction: f64,
+    slip_stiffness: f64,
+    curvature: f64,
+}
+
+/// A vehicle file read and validated.
+#[derive(Debug, Clone, PartialEq)]
+pub struct VehicleFile {
+    /// The vehicle's name (empty when the file gives none).
+    pub name: String,
+    /// What it describes.
+    pub spec: VehicleSpec,
+}
+
+impl VehicleFile {
+    /// Reads and validates a vehicle file.
+    pub fn from_path(path: &Path) -> Result<VehicleFile, VehicleError> {
+        let file = path.display().to_string();
+        let text = std::fs::read_to_string(path).map_err(|cause| VehicleError::Io {
+            file: file.clone(),
+            cause,
+        })?;
+        VehicleFile::from_toml_str(&text, &file)
+    }
+
+    /// Parses and validates TOML text; `file` names it in messages.
+    pub fn from_toml_str(text: &str, file: &str) -> Result<VehicleFile, VehicleError> {
+        let raw: Raw = toml::from_str(text).map_err(|e| VehicleError::Syntax {
+            file: file.to_string(),
+            message: toml_syntax_message(text, &e),
+        })?;
+        if raw.format != FORMAT {
+            return Err(VehicleError::Format {
+                file: file.to_string(),
+                found: raw.format,
+            });
+        }
+        let field = |field: &str, message: String| VehicleError::Field {
+            file: file.to_string(),
+            field: field.to_string(),
+            message,
+        };
+        let positive = |name: &str, v: f64| {
+            (v.is_finite() && v > 0.0)
+                .then_some(v)
+                .ok_or_else(|| field(name, format!("{v}: must be positive and finite")))
+        };
+        let at_least_zero = |name: &str, v: f64| {
+            (v.is_finite() && v >= 0.0)
+                .then_some(v)
+                .ok_or_else(|| field(name, format!("{v}: must be >= 0 and finite")))
+        };
+        let axle = |name: &str, a: &RawAxle| -> Result<Axle, VehicleError> {
+            let t = &a.tyre;
+            let key = |k: &str| format!("{name}.tyre.{k}");
+            let curvature = t.curvature;
+            if !(curvature.is_finite() && curvature <= 1.0) {
+                return Err(field(
+                    &key("curvature"),
+                    format!("{curvature}: must be at most 1 (E > 1 bends the curve back)"),
+                ));
+            }
+            if !(t.shape.is_finite() && t.shape > 0.0 && t.shape < 2.0) {
+                return Err(field(
+                    &key("shape"),
+                    format!(
+                        "{}: must lie in (0, 2) (C >= 2 has no rising branch)",
+                        t.shape
+                    ),
+                ));
+            }
+            Ok(Axle {
+                driven: a.driven,
+                wheel_inertia: positive(&format!("{name}.wheel_inertia"), a.wheel_inertia)?,
+                tyre: Tyre {
+                    formula: MagicFormula {
+                        shape: t.shape,
+                        friction: positive(&key("friction"), t.friction)?,
+                        slip_stiffness: positive(&key("slip_stiffness"), t.slip_stiffness)?,
+                        curvature,
+                    },
+                    radius: positive(&key("radius"), t.radius)?,
+                    relaxation_length: positive(&key("relaxation_length"), t.relaxation_length)?,
+                    rolling_resistance: at_least_zero(
+                        &key("rolling_resistance"),
+                        t.rolling_resistance,
+                    )?,
+                },
+            })
+        };
+        let wheelbase = positive("wheelbase", raw.wheelbase)?;
+        if !(raw.cg_to_front > 0.0 && raw.cg_to_front < wheelbase) {
+            return Err(field(
+                "cg_to_front",
+                format!(
+                    "{}: must lie between the axles (0, wheelbase = {wheelbase})",
+                    raw.cg_to_front
+                ),
+            ));
+        }
+        let (front, rear) = (axle("front", &raw.front)?, axle("rear", &raw.rear)?);
+        if !front.driven && !rear.driven {
+            return Err(field("front.driven", "no axle is driven".into()));
+        }
+        Ok(VehicleFile {
+            name: raw.name,
+            spec: VehicleSpec {
+                mass: positive("mass", raw.mass)?,
+                wheelbase,
+                cg_to_front: raw.cg_to_front,
+                cg_height: at_least_zero("cg_height", raw.cg_height)?,
+                drag_area: at_least_zero("drag_area", raw.drag_area)?,
+                air_density: at_least_zero("air_density", raw.air_density)?,
+                gravity: at_least_zero("gravity", raw.gravity)?,
+                front,
+                rear,
+                low_speed: positive("low_speed", raw.low_speed)?,
+                low_speed_damping: at_least_zero("low_speed_damping", raw.low_speed_damping)?,
+            },
+        })
+    }
+
+    /// The embedded compact car.
+    pub fn default_vehicle() -> VehicleFile {
+        VehicleFile::from_toml_str(DEFAULT_VEHICLE_TOML, "compact_fwd_car_vehicle.toml")
+            .expect("the embedded vehicle is validated by the test suite")
+    }
+}
