@@ -11,6 +11,7 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 
 has_libclang() {
+    [ -n "${LIBCLANG_PATH:-}" ] && return 0
     compgen -G "/usr/lib/llvm-*/lib/libclang.so*" >/dev/null \
         && compgen -G "/usr/lib/llvm-*/lib/clang/*/include/stddef.h" >/dev/null
 }

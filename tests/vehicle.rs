@@ -6,8 +6,10 @@ use driveline::io::VehicleFile;
 use driveline::vehicle::{Vehicle, WHEELS};
 
 /// Driven front wheels held at a constant speed: the car settles where the front tyres'
-/// force balances drag and rolling resistance, at the slip the inverse of the formula gives
-/// for that force per unit load.
+/// force balances drag and rolling resistance, computed here from the file's values at the
+/// settled speed (drag at the centre of gravity moving load to the rear, the undriven rear
+/// wheels free of force), at the slip the inverse of the formula gives for that force per
+/// unit of the front load, which is the kinematic slip.
 #[test]
 fn steady_drive_settles_at_the_slip_that_balances_the_resistances() {
     let spec = VehicleFile::default_vehicle().spec;
@@ -17,50 +19,53 @@ fn steady_drive_settles_at_the_slip_that_balances_the_resistances() {
         car.advance(1e-3, [omega; WHEELS], [omega; WHEELS], 0.0);
     }
     let s = *car.state();
-    let f = car.forces(&s, 0.0);
-    assert!(f.acceleration.abs() < 1e-6, "settled: {}", f.acceleration);
-    let resist = f.drag + f.rolling - f.fx[2] - f.fx[3];
-    let front_load = f.fz[0] + f.fz[1];
-    let kappa = spec
-        .front
-        .tyre
-        .formula
-        .slip_of(resist / front_load)
-        .unwrap();
-    let rolled = (omega * spec.front.tyre.radius - s.velocity) / s.velocity;
+    assert!(car.forces(&s, 0.0).acceleration.abs() < 1e-6);
+    let v = s.velocity;
+    let (weight, l) = (spec.mass * spec.gravity, spec.wheelbase);
+    let drag = 0.5 * spec.air_density * spec.drag_area * v * v;
+    let moved = spec.cg_height / l * drag;
+    let front = weight * (l - spec.cg_to_front) / l - moved;
+    let rear = weight * spec.cg_to_front / l + moved;
+    let rolling =
+        spec.front.tyre.rolling_resistance * front + spec.rear.tyre.rolling_resistance * rear;
+    let formula = spec.front.tyre.formula;
+    let kappa = formula.slip_of((drag + rolling) / front).unwrap();
+    let rolled = (omega * spec.front.tyre.radius - v) / v;
     eprintln!(
-        "v {} m/s, slip {} (formula {kappa}, kinematic {rolled})",
-        s.velocity, s.slip[0]
+        "v {v} m/s, slip {} (formula {kappa}, kinematic {rolled})",
+        s.slip[0]
     );
-    assert!((s.slip[0] - kappa).abs() < 1e-9 * kappa.abs().max(1e-3) + 1e-12);
-    assert!((s.slip[0] - rolled).abs() < 1e-9);
+    // The settled state's residual acceleration (< 1e-6 m/s²) leaves a force error of
+    // m 1e-6 N, 3e-9 of the force.
+    assert!((s.slip[0] / kappa - 1.0).abs() < 1e-7);
+    assert!((s.slip[0] - rolled).abs() < 1e-9 * rolled);
 }
 
-/// From standstill, the driven wheels spun up to 10 rad/s in 1 s: the car starts without
-/// a singular value (the slip's equation has no division by the speed), its acceleration
-/// stays below what the front tyres' friction allows, and it ends rolling at the wheels'
-/// speed less the small slip that carries the resistances.
+/// From standstill, the driven wheels spun up far faster than the tyres can follow (0 -> 30
+/// rad/s in 0.3 s): the car starts without a singular value (the slip's equation has no
+/// division by the speed), its acceleration rises to the front tyres' grip with the load
+/// transfer (`mu g b / (L + mu h)`, rolling resistance aside) and not above it, and after
+/// the wheels are held it ends rolling at their speed less a slip below 1 %.
 #[test]
-fn the_standstill_start_is_regular() {
+fn the_standstill_start_is_regular_and_bounded_by_the_grip() {
     let spec = VehicleFile::default_vehicle().spec;
     let mut car = Vehicle::new(spec, 0.0);
-    let front_share = (spec.wheelbase - spec.cg_to_front) / spec.wheelbase;
-    let grip = spec.front.tyre.formula.friction * spec.gravity * front_share;
+    let mu = spec.front.tyre.formula.friction;
+    let b = spec.wheelbase - spec.cg_to_front;
+    let grip = mu * spec.gravity * b / (spec.wheelbase + mu * spec.cg_height);
     let mut fastest: f64 = 0.0;
-    let w = |t: f64| 10.0 * t.min(1.0);
-    for k in 0..3000 {
+    let w = |t: f64| 30.0 * (t / 0.3).min(1.0);
+    for k in 0..8000 {
         let t = k as f64 * 1e-3;
         car.advance(1e-3, [w(t); WHEELS], [w(t + 1e-3); WHEELS], 0.0);
         let s = car.state();
         assert!(s.velocity.is_finite() && s.slip.iter().all(|x| x.is_finite()));
-        fastest = fastest.max(car.forces(s, 0.0).acceleration.abs());
+        fastest = fastest.max(car.forces(s, 0.0).acceleration);
     }
-    assert!(
-        fastest < grip,
-        "acceleration {fastest} m/s² within the grip {grip}"
-    );
+    eprintln!("largest acceleration {fastest} m/s², grip {grip} m/s²");
+    assert!(fastest <= grip && fastest > 0.95 * grip);
     let s = car.state();
-    let rolled = 10.0 * spec.front.tyre.radius;
+    let rolled = 30.0 * spec.front.tyre.radius;
     assert!(
         s.velocity < rolled && s.velocity > 0.99 * rolled,
         "{} m/s",
@@ -70,8 +75,11 @@ fn the_standstill_start_is_regular() {
 }
 
 /// The power the driven wheels give (the tyres' reaction torque times their speed) is the
-/// body's and the undriven wheels' kinetic energy, the drag's, rolling resistance's and
-/// slip's losses and the energy in the tyres' deflection, to the integration's error.
+/// body's and the undriven wheels' kinetic energy and the drag's, rolling resistance's and
+/// slip's losses (the force times the slip velocity, which holds the contact patch's energy
+/// too). The balance holds for any tyre law: what it checks is that the integration moves
+/// the state as the forces say (the load transfer's acceleration included), to the
+/// trapezoidal rule's error on the sampled powers.
 #[test]
 fn the_power_balances() {
     let spec = VehicleFile::default_vehicle().spec;
@@ -141,13 +149,20 @@ fn the_example_vehicle_reads_and_bad_values_are_named() {
         "car.toml: field 'cg_to_front': 3: must lie between the axles (0, wheelbase = 2.58)"
     );
     assert_eq!(
-        message("curvature = 0.3", "curvature = 1.5"),
-        "car.toml: field 'front.tyre.curvature': 1.5: must be at most 1 (E > 1 bends the curve back)"
+        message("curvature = 0.3", "curvature = 1.0"),
+        "car.toml: field 'front.tyre.curvature': 1: must be below 1 (from 1 on the force has no peak)"
     );
     assert_eq!(
-        message("driven = true", "driven = false"),
-        "car.toml: field 'front.driven': no axle is driven"
+        message("driven = true", "driven = false\nwheel_inertia = 0.9"),
+        "car.toml: field 'front.driven': no axle is driven (nor rear.driven)"
     );
+    assert_eq!(
+        message("driven = true", "driven = true\nwheel_inertia = 1.0"),
+        "car.toml: field 'front.wheel_inertia': a driven axle's wheels are the driveline model's: give none here"
+    );
+    assert!(message("cg_height = 0.55", "cg_height = 1.2").starts_with(
+        "car.toml: field 'cg_height': 1.2: with the tyres' friction the load transfer"
+    ));
     let unknown = message("mass = 1270.0", "mass = 1270.0\nmas = 3.0");
     assert!(
         unknown.starts_with("car.toml: line ") && unknown.contains("mas"),

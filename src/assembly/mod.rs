@@ -228,11 +228,18 @@ impl Assembly {
 
     /// The first coupling of `element` (a shaft has one per segment; a rigid element none).
     pub fn coupling(&self, element: ElementId) -> Option<CouplingId> {
+        self.couplings_of(element).next()
+    }
+
+    /// Every coupling of `element`, in order (a shaft's segments from its first node).
+    pub fn couplings_of(&self, element: ElementId) -> impl Iterator<Item = CouplingId> + '_ {
+        // Couplings are in element order: the element's first one by bisection.
         let first = self.couplings.partition_point(|c| c.element < element.0);
-        self.couplings
-            .get(first)
-            .filter(|c| c.element == element.0)
-            .map(|_| CouplingId(first))
+        self.couplings[first..]
+            .iter()
+            .take_while(move |c| c.element == element.0)
+            .enumerate()
+            .map(move |(k, _)| CouplingId(first + k))
     }
 
     /// Assembles a validated model.

@@ -5,7 +5,8 @@
 //! the function type the header declares for it: a signature that departs from the standard
 //! does not compile. fmi-sys generates its bindings with bindgen, which needs libclang, so an
 //! FMU builds without that feature on the types below, which say the same as the headers; the
-//! tests build with it, which checks that they do.
+//! tests build with it, and then each of these types is checked to be fmi-sys's (the aliases
+//! the same type, the structures the same fields of the same types at the same offsets).
 
 #[cfg(feature = "standard-headers")]
 pub use fmi_sys::{fmi2::*, fmi3::*};
@@ -13,8 +14,8 @@ pub use fmi_sys::{fmi2::*, fmi3::*};
 #[cfg(not(feature = "standard-headers"))]
 pub use self::mirror::*;
 
-#[cfg(not(feature = "standard-headers"))]
 #[allow(non_camel_case_types, non_snake_case)]
+#[cfg_attr(feature = "standard-headers", allow(dead_code))]
 mod mirror {
     use std::ffi::{c_char, c_int, c_uint, c_void};
 
@@ -117,3 +118,49 @@ mod mirror {
     /// `fmi3UnlockPreemptionCallback`.
     pub type fmi3UnlockPreemptionCallback = Option<unsafe extern "C" fn()>;
 }
+
+/// The written-out types are the headers' (see the module's text).
+#[cfg(feature = "standard-headers")]
+const _: () = {
+    use fmi_sys::{fmi2 as h2, fmi3 as h3};
+    use mirror as m;
+    use std::mem::{align_of, offset_of, size_of};
+    let _: fn(m::fmi2Component) -> h2::fmi2Component = |x| x;
+    let _: fn(m::fmi2ComponentEnvironment) -> h2::fmi2ComponentEnvironment = |x| x;
+    let _: fn(m::fmi2ValueReference) -> h2::fmi2ValueReference = |x| x;
+    let _: fn(m::fmi2Integer) -> h2::fmi2Integer = |x| x;
+    let _: fn(m::fmi2Boolean) -> h2::fmi2Boolean = |x| x;
+    let _: fn(m::fmi2String) -> h2::fmi2String = |x| x;
+    let _: fn(m::fmi2Status) -> h2::fmi2Status = |x| x;
+    let _: fn(m::fmi2Type) -> h2::fmi2Type = |x| x;
+    let _: fn(m::fmi2StatusKind) -> h2::fmi2StatusKind = |x| x;
+    let _: fn(m::fmi2CallbackLogger) -> h2::fmi2CallbackLogger = |x| x;
+    let _: fn(m::fmi3Instance) -> h3::fmi3Instance = |x| x;
+    let _: fn(m::fmi3InstanceEnvironment) -> h3::fmi3InstanceEnvironment = |x| x;
+    let _: fn(m::fmi3ValueReference) -> h3::fmi3ValueReference = |x| x;
+    let _: fn(m::fmi3String) -> h3::fmi3String = |x| x;
+    let _: fn(m::fmi3Status) -> h3::fmi3Status = |x| x;
+    let _: fn(m::fmi3DependencyKind) -> h3::fmi3DependencyKind = |x| x;
+    let _: fn(m::fmi3IntervalQualifier) -> h3::fmi3IntervalQualifier = |x| x;
+    let _: fn(m::fmi3LogMessageCallback) -> h3::fmi3LogMessageCallback = |x| x;
+    let _: fn(m::fmi3ClockUpdateCallback) -> h3::fmi3ClockUpdateCallback = |x| x;
+    let _: fn(m::fmi3IntermediateUpdateCallback) -> h3::fmi3IntermediateUpdateCallback = |x| x;
+    let _: fn(m::fmi3LockPreemptionCallback) -> h3::fmi3LockPreemptionCallback = |x| x;
+    let _: fn(m::fmi3UnlockPreemptionCallback) -> h3::fmi3UnlockPreemptionCallback = |x| x;
+    // The structures: each field's type, its offset, and the whole size and alignment.
+    macro_rules! same_struct {
+        ($ours:ty, $theirs:ty; $($field:ident),+) => {
+            assert!(size_of::<$ours>() == size_of::<$theirs>());
+            assert!(align_of::<$ours>() == align_of::<$theirs>());
+            $(
+                assert!(offset_of!($ours, $field) == offset_of!($theirs, $field));
+                let _ = |a: &$ours, b: &mut $theirs| b.$field = a.$field;
+            )+
+        };
+    }
+    same_struct!(m::fmi2CallbackFunctions, h2::fmi2CallbackFunctions;
+        logger, allocateMemory, freeMemory, stepFinished, componentEnvironment);
+    same_struct!(m::fmi2EventInfo, h2::fmi2EventInfo;
+        newDiscreteStatesNeeded, terminateSimulation, nominalsOfContinuousStatesChanged,
+        valuesOfContinuousStatesChanged, nextEventTimeDefined, nextEventTime);
+};

@@ -2,7 +2,7 @@
 //! from the values they give: CSV tables, the scenario file (`driveline-scenario/1`), the
 //! engine file (`engine-model/1`), the vehicle file (`vehicle-model/1`) and
 //! frequency lists. The model file is the `model` layer's
-//! (its types are the file's). No numerical layer reads or writes a file.
+//! (its types are the file's), and the run-up's spec file is still read in `frequency::runup`.
 
 pub mod csv;
 pub mod engine_file;

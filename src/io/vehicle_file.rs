@@ -45,7 +45,8 @@ fn default_gravity() -> f64 {
 #[serde(deny_unknown_fields)]
 struct RawAxle {
     driven: bool,
-    wheel_inertia: f64,
+    #[serde(default)]
+    wheel_inertia: Option<f64>,
     tyre: RawTyre,
 }
 
@@ -112,24 +113,38 @@ impl VehicleFile {
             let t = &a.tyre;
             let key = |k: &str| format!("{name}.tyre.{k}");
             let curvature = t.curvature;
-            if !(curvature.is_finite() && curvature <= 1.0) {
+            if !(curvature.is_finite() && curvature < 1.0) {
                 return Err(field(
                     &key("curvature"),
-                    format!("{curvature}: must be at most 1 (E > 1 bends the curve back)"),
+                    format!("{curvature}: must be below 1 (from 1 on the force has no peak)"),
                 ));
             }
-            if !(t.shape.is_finite() && t.shape > 0.0 && t.shape < 2.0) {
+            if !(t.shape.is_finite() && t.shape > 1.0 && t.shape <= 2.0) {
                 return Err(field(
                     &key("shape"),
                     format!(
-                        "{}: must lie in (0, 2) (C >= 2 has no rising branch)",
+                        "{}: must lie in (1, 2] (at 1 or below the force has no peak)",
                         t.shape
                     ),
                 ));
             }
+            let inertia = format!("{name}.wheel_inertia");
+            let wheel_inertia = match (a.driven, a.wheel_inertia) {
+                (true, None) => 0.0,
+                (true, Some(_)) => {
+                    return Err(field(
+                        &inertia,
+                        "a driven axle's wheels are the driveline model's: give none here".into(),
+                    ));
+                }
+                (false, Some(j)) => positive(&inertia, j)?,
+                (false, None) => {
+                    return Err(field(&inertia, "missing: an undriven axle needs it".into()));
+                }
+            };
             Ok(Axle {
                 driven: a.driven,
-                wheel_inertia: positive(&format!("{name}.wheel_inertia"), a.wheel_inertia)?,
+                wheel_inertia,
                 tyre: Tyre {
                     formula: MagicFormula {
                         shape: t.shape,
@@ -158,7 +173,27 @@ impl VehicleFile {
         }
         let (front, rear) = (axle("front", &raw.front)?, axle("rear", &raw.rear)?);
         if !front.driven && !rear.driven {
-            return Err(field("front.driven", "no axle is driven".into()));
+            return Err(field(
+                "front.driven",
+                "no axle is driven (nor rear.driven)".into(),
+            ));
+        }
+        // The load transfer is solved with the factor 1 - (h / L) (force per load, rear less
+        // front), which the friction and rolling coefficients bound.
+        let grip = front.tyre.formula.friction
+            + rear.tyre.formula.friction
+            + front.tyre.rolling_resistance
+            + rear.tyre.rolling_resistance;
+        if raw.cg_height * grip >= wheelbase {
+            return Err(field(
+                "cg_height",
+                format!(
+                    "{}: with the tyres' friction the load transfer could lift an axle \
+                     (cg_height x (friction + rolling, both axles) must stay below the \
+                     wheelbase)",
+                    raw.cg_height
+                ),
+            ));
         }
         Ok(VehicleFile {
             name: raw.name,

@@ -669,7 +669,12 @@ impl Simulator {
 
     /// Torque of a model element, N·m (force, N, for translational springs and tyres); NaN for
     /// a rigid element. A shaft reports the torque of its first segment (at its first node).
+    #[track_caller]
     pub fn element_output(&self, element: ElementId) -> f64 {
+        assert!(
+            element.0 < self.assembly.element_names.len(),
+            "{element:?} is not an element of this simulator's assembly"
+        );
         match self.assembly.coupling(element) {
             Some(first) => {
                 let c = &self.assembly.couplings[first.0];

@@ -9,20 +9,23 @@
 //! contact patch is `u = sigma kappa'`), and the force is the Magic Formula at `kappa'`. It is
 //! written in the slip velocity, not in `kappa = (omega R - V_x) / |V_x|`, so it stays
 //! well-posed at and through standstill: there the patch is a spring of stiffness
-//! `C_kappa / sigma` and the equation has no division by the speed. Below `low_speed` a damper
-//! on the slip velocity is faded in (`k (1 + cos(pi |V_x| / V_low)) / 2`, the low-speed
-//! damping of Pacejka's section 8.6 / MF-Tyre's `k_Vlow0`) so that the undamped patch spring
-//! does not ring at standstill.
+//! `C_kappa / sigma` and the equation has no division by the speed. Below `low_speed` the slip
+//! the formula takes is `kappa' + k_low (omega R - V_x)` with
+//! `k_low = k (1 + cos(pi |V_x| / V_low)) / 2` (the low-speed damping of MF-Tyre's `k_Vlow0`,
+//! Pacejka section 8.6, given per unit of slip stiffness): in the linear range a damper of
+//! `k C_kappa` on the slip velocity, so that the patch spring does not ring at standstill, and
+//! like the force itself bounded by the friction.
 //!
 //! **Loads.** `D = mu F_z` and `B = K_kappa / (C D)` with `K_kappa = c_kappa F_z`: `B` does not
 //! depend on the load, so each force is its load times a function of its slip, and the load
-//! transfer `m a h / L` (the acceleration `a` it depends on, linear in it) is solved exactly at
-//! every evaluation, not lagged.
+//! transfer `(m a + drag + m g sin(grade)) h / L` (drag taken at the centre of gravity's
+//! height; linear in the acceleration `a`) is solved exactly at every evaluation, not lagged.
+//! Rolling resistance is each axle's coefficient times its load.
 //!
 //! **Integration.** Classical Runge-Kutta of order 4 in internal steps of at most
 //! [`MAX_INTERNAL_STEP`], with the driven wheels' speeds given at the start and end of each
 //! call (linear in between). The fastest motion it resolves is the undriven wheel on its
-//! tyre's patch spring (`sqrt(R^2 C_kappa / (J sigma))`, some 25 Hz) and the slip relaxation
+//! tyre's patch spring (`sqrt(R^2 C_kappa / (J sigma))`, some 23 Hz) and the slip relaxation
 //! (`|V_x| / sigma`, 200 1/s at 40 m/s for 0.2 m): both far inside RK4's stability bound at
 //! 1e-4 s.
 
@@ -76,13 +79,13 @@ pub const ROLLING_SMOOTHING: f64 = 0.05;
 /// Pacejka's Magic Formula for the pure longitudinal force.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct MagicFormula {
-    /// Shape factor `C`.
+    /// Shape factor `C`, in (1, 2] (the curve rises to a peak and falls).
     pub shape: f64,
     /// Peak friction coefficient `mu` (`D = mu F_z`).
     pub friction: f64,
     /// Longitudinal slip stiffness per unit load `c_kappa` (`K_kappa = c_kappa F_z`), 1/unit slip.
     pub slip_stiffness: f64,
-    /// Curvature factor `E` (at most 1).
+    /// Curvature factor `E`, below 1.
     pub curvature: f64,
 }
 
@@ -113,6 +116,9 @@ impl MagicFormula {
         let (mut low, mut high) = (0.0, 1.0 / b);
         while inner(high) < target {
             high *= 2.0;
+            if high > 1e6 / b {
+                return None; // no peak within any slip (E at 1 bounds the argument)
+            }
         }
         for _ in 0..200 {
             let mid = 0.5 * (low + high);
@@ -160,7 +166,8 @@ pub struct Axle {
     pub driven: bool,
     /// The tyre of both wheels.
     pub tyre: Tyre,
-    /// Rotary inertia of one wheel with its tyre and brake, kg·m² (undriven axles).
+    /// Rotary inertia of one wheel with its tyre and brake, kg·m² (an undriven axle's; a
+    /// driven axle's wheels are the driveline's, and this is 0).
     pub wheel_inertia: f64,
 }
 
@@ -187,8 +194,9 @@ pub struct VehicleSpec {
     pub rear: Axle,
     /// Below this speed the low-speed damping fades in, m/s.
     pub low_speed: f64,
-    /// Low-speed damping at standstill per unit of slip stiffness (s/m): the damper's
-    /// coefficient is this times `C_kappa` at a quarter of the weight, N·s/m.
+    /// Low-speed damping at standstill per unit of slip stiffness (s/m): the slip velocity's
+    /// share of the slip the formula takes (in the linear range a damper of this times
+    /// `C_kappa`, N·s/m).
     pub low_speed_damping: f64,
 }
 
@@ -283,39 +291,39 @@ impl Vehicle {
             weight * grade.cos() * (s.wheelbase - s.cg_to_front) / s.wheelbase,
             weight * grade.cos() * s.cg_to_front / s.wheelbase,
         );
-        // The grade's pull acts at the centre of gravity too: it moves load to the rear as an
-        // acceleration of g sin(grade) does.
         let grade_force = weight * grade.sin();
-        // Each force is its load times its slip's function (B does not depend on the load),
-        // plus the low-speed damper, which does not scale with the load's transfer.
-        let unit: [f64; WHEELS] =
-            std::array::from_fn(|w| self.axle(w).tyre.formula.normalized(state.slip[w]));
-        let damper: [f64; WHEELS] = std::array::from_fn(|w| self.low_speed_force(w, state));
+        // Each force is its load times its slip's function (B does not depend on the load).
+        let unit: [f64; WHEELS] = std::array::from_fn(|w| {
+            let slip = state.slip[w] + self.low_speed_slip(w, state);
+            self.axle(w).tyre.formula.normalized(slip)
+        });
         let drag = 0.5 * s.air_density * s.drag_area * v * v.abs();
-        // On the static loads (the transfer moves load between axles of equal coefficients).
-        let rolling = (s.front.tyre.rolling_resistance * static_front
-            + s.rear.tyre.rolling_resistance * static_rear)
-            * (v / ROLLING_SMOOTHING).tanh();
-        // Loads: front wheel (static_front - m (a + g sin) h / L) / 2, rear the opposite.
-        let transfer = s.mass * s.cg_height / s.wheelbase;
-        let (gf, gr) = (0.5 * (unit[0] + unit[1]), 0.5 * (unit[2] + unit[3]));
-        let sum_damper: f64 = damper.iter().sum();
-        let tilt = transfer * s.gravity * grade.sin();
-        // m a = (Ff0 - T (a + g sin)) gf + (Fr0 + T (a + g sin)) gr + damper - resistances.
-        let free = (static_front - tilt) * gf + (static_rear + tilt) * gr + sum_damper
-            - drag
-            - rolling
-            - grade_force;
-        let acceleration = free / (s.mass - transfer * (gr - gf));
-        let front_load = static_front - tilt - transfer * acceleration;
-        let rear_load = static_rear + tilt + transfer * acceleration;
+        let rolling_sign = (v / ROLLING_SMOOTHING).tanh();
+        // Per axle, force per unit of its load: the tyres' less their rolling resistance.
+        let (front, rear) = (
+            0.5 * (unit[0] + unit[1]) - rolling_sign * s.front.tyre.rolling_resistance,
+            0.5 * (unit[2] + unit[3]) - rolling_sign * s.rear.tyre.rolling_resistance,
+        );
+        // The ground forces' pitch moment about the centre of gravity moves
+        // X h / L = (m a + drag + grade force) h / L from the front axle to the rear (drag
+        // taken at the centre of gravity's height). With m a = F_f front + F_r rear
+        // - drag - grade and F_f = F_f0 - X h / L, F_r = F_r0 + X h / L, X is linear in a:
+        let t = s.cg_height / s.wheelbase;
+        let driving = static_front * front + static_rear * rear;
+        let lever = 1.0 - t * (rear - front);
+        let acceleration = driving / (s.mass * lever) - (drag + grade_force) / s.mass;
+        let moved = t * (s.mass * acceleration + drag + grade_force);
+        let (front_load, rear_load) = (static_front - moved, static_rear + moved);
+        let rolling = rolling_sign
+            * (s.front.tyre.rolling_resistance * front_load
+                + s.rear.tyre.rolling_resistance * rear_load);
         let fz = [
             0.5 * front_load,
             0.5 * front_load,
             0.5 * rear_load,
             0.5 * rear_load,
         ];
-        let fx = std::array::from_fn(|w| fz[w] * unit[w] + damper[w]);
+        let fx = std::array::from_fn(|w| fz[w] * unit[w]);
         Forces {
             fx,
             fz,
@@ -326,18 +334,16 @@ impl Vehicle {
         }
     }
 
-    /// The low-speed damper's force of wheel `w`, N.
-    fn low_speed_force(&self, w: usize, state: &VehicleState) -> f64 {
+    /// The low-speed damping's share of wheel `w`'s slip.
+    fn low_speed_slip(&self, w: usize, state: &VehicleState) -> f64 {
         let s = &self.spec;
         let speed = state.velocity.abs();
         if speed >= s.low_speed {
             return 0.0;
         }
-        let tyre = &self.axle(w).tyre;
-        let static_load = 0.25 * s.mass * s.gravity;
-        let c_kappa = tyre.formula.slip_stiffness * static_load;
         let fade = 0.5 * (1.0 + (PI * speed / s.low_speed).cos());
-        s.low_speed_damping * c_kappa * fade * (state.wheel_speed[w] * tyre.radius - state.velocity)
+        let radius = self.axle(w).tyre.radius;
+        s.low_speed_damping * fade * (state.wheel_speed[w] * radius - state.velocity)
     }
 
     /// The time derivative of `state` with the driven wheels at `driven` (rad/s).
