@@ -86,7 +86,7 @@ pub fn run(
         scenario.initial_angle,
     )?;
     let asm = sim.assembly().clone();
-    let input = asm.input;
+    let input = asm.input_node();
 
     // Channels.
     let mut columns = vec!["time".to_string()];
@@ -130,7 +130,7 @@ pub fn run(
         ));
     }
     columns.push("engine.torque".to_string());
-    columns.push(format!("{}.angle", asm.dofs[input].name));
+    columns.push(format!("{}.angle", asm.dofs[input.index()].name));
 
     let record = |sim: &Simulator| -> Vec<f64> {
         let mut row = Vec::with_capacity(columns.len());
@@ -162,7 +162,7 @@ pub fn run(
             });
         }
         row.push(sim.engine_torque());
-        row.push(sim.angle(NodeId(input)));
+        row.push(sim.angle(input));
         row
     };
 
@@ -170,7 +170,7 @@ pub fn run(
     let total = (scenario.duration / dt).round() as u64;
     let every = (scenario.output_interval / dt).round() as u64;
     let from = scenario.summary.from.unwrap_or(ex.settled_after());
-    sim.set_torque(ex.torque(0.0, sim.angle(NodeId(input)), sim.speed(NodeId(input))))?;
+    sim.set_torque(ex.torque(0.0, sim.angle(input), sim.speed(input)))?;
     let mut rows = vec![record(&sim)];
     let mut peaks = vec![0.0f64; with_law.len()];
     // Rattle bookkeeping per backlash mesh: impacts, largest force, force of the episode.
@@ -266,7 +266,7 @@ pub fn run(
     let recording = Recording { columns, rows };
 
     let node_names: Vec<String> = if scenario.summary.nodes.is_empty() {
-        vec![asm.dofs[input].name.clone()]
+        vec![asm.dofs[input.index()].name.clone()]
     } else {
         scenario.summary.nodes.clone()
     };
@@ -310,7 +310,7 @@ pub fn run(
             let filtered = match &scenario.excitation.engine {
                 Some(_) => {
                     let angle = recording
-                        .column(&format!("{}.angle", asm.dofs[input].name))
+                        .column(&format!("{}.angle", asm.dofs[input.index()].name))
                         .unwrap_or_default();
                     cycle_mean(&times, &angle, &speed, 4.0 * std::f64::consts::PI)
                 }

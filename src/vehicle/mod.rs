@@ -200,6 +200,13 @@ pub struct VehicleSpec {
     pub low_speed_damping: f64,
 }
 
+impl VehicleSpec {
+    /// The axle of wheel `wheel` ([`WHEELS`]' order).
+    pub fn axle(&self, wheel: usize) -> &Axle {
+        if wheel < 2 { &self.front } else { &self.rear }
+    }
+}
+
 /// The four wheels in the order front left, front right, rear left, rear right.
 pub const WHEELS: usize = 4;
 
@@ -245,8 +252,7 @@ pub struct Vehicle {
 impl Vehicle {
     /// A vehicle at `velocity` (m/s) with every wheel rolling without slip.
     pub fn new(spec: VehicleSpec, velocity: f64) -> Vehicle {
-        let axle = |w: usize| if w < 2 { &spec.front } else { &spec.rear };
-        let wheel_speed = std::array::from_fn(|w| velocity / axle(w).tyre.radius);
+        let wheel_speed = std::array::from_fn(|w| velocity / spec.axle(w).tyre.radius);
         Vehicle {
             spec,
             state: VehicleState {
@@ -275,11 +281,7 @@ impl Vehicle {
     }
 
     fn axle(&self, wheel: usize) -> &Axle {
-        if wheel < 2 {
-            &self.spec.front
-        } else {
-            &self.spec.rear
-        }
+        self.spec.axle(wheel)
     }
 
     /// The forces at `state` on `grade` (rad).
