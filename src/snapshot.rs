@@ -12,7 +12,7 @@ use std::fmt;
 const MAGIC: &[u8; 8] = b"DLSTATE\0";
 
 /// The format version written and read.
-pub const VERSION: u32 = 1;
+pub const VERSION: u32 = 2;
 
 /// Bytes before the payload: magic, version, kind, payload length.
 const HEADER: usize = 8 + 4 + 1 + 8;

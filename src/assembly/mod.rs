@@ -169,6 +169,8 @@ pub struct Assembly {
     pub road_loads: Vec<RoadLoadSpec>,
     /// Full-coordinate index of the engine-torque input.
     pub input: usize,
+    /// Full-coordinate indices of the ports (the model's `ports`, in its order).
+    pub ports: Vec<usize>,
     /// Names of the model elements, by element index.
     pub element_names: Vec<String>,
     /// Index of each reduced coordinate's own full coordinate (the node it stands for).
@@ -216,6 +218,11 @@ impl Assembly {
     /// The node the input torque acts on.
     pub fn input_node(&self) -> NodeId {
         NodeId(self.input)
+    }
+
+    /// The ports' nodes, in the model's order.
+    pub fn ports(&self) -> impl ExactSizeIterator<Item = NodeId> + '_ {
+        self.ports.iter().map(|&i| NodeId(i))
     }
 
     /// The element called `name`.
@@ -468,6 +475,7 @@ impl Assembly {
             couplings,
             road_loads,
             input: model.input,
+            ports: model.ports.clone(),
             element_names: model
                 .elements
                 .iter()

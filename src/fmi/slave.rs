@@ -21,10 +21,20 @@ use crate::engine::{Engine, OperatingPoint};
 use crate::model::Model;
 use crate::snapshot::{Kind, Writer};
 use crate::transient::scenario::{MAX_STEP, MIN_STEP};
-use crate::transient::{Simulator, SimulatorState, SolverOptions, TorqueLaw, TransientError};
+use crate::transient::{
+    PortLaw, Simulator, SimulatorState, SolverOptions, TorqueInput, TorqueLaw, TransientError,
+};
 
 /// Default engine speed at the start, rpm (the `initial_rpm` start value).
 pub const DEFAULT_INITIAL_RPM: f64 = 1000.0;
+
+/// The engine torque of a step: the law's, or held at `torque` when there is none.
+fn torque_input<'a>(law: &'a Option<InputLaw<'_>>, torque: f64) -> TorqueInput<'a> {
+    match law {
+        Some(law) => TorqueInput::Law(law),
+        None => TorqueInput::Held(torque),
+    }
+}
 
 /// One co-simulation instance over the transient simulator.
 pub struct Slave {
@@ -49,9 +59,14 @@ pub struct Slave {
     /// step ended with, as the CLI's transient does (None: set the torque at the next step).
     /// With input derivatives, the expansions' values at the step's end.
     law_inputs: Option<[f64; 2]>,
-    /// The derivatives of order 1 and 2 of `engine_torque` and `throttle` for the next
-    /// communication step ([`Slave::set_input_derivatives`]).
-    input_derivatives: [[f64; 2]; 2],
+    /// The derivatives of order 1 and 2 of `engine_torque`, `throttle` and each port's load
+    /// for the next communication step ([`Slave::set_input_derivatives`]).
+    input_derivatives: Vec<[f64; 2]>,
+    /// Value references of the ports' load inputs, in the model's port order.
+    port_vrs: Vec<usize>,
+    /// Work space of [`Unit::do_step`]: the ports' loads over the step and at its start.
+    port_expansions: Vec<InputExpansion>,
+    port_loads: Vec<f64>,
     /// Work space of [`Slave::get`]: the coordinates of the speeds read and their values.
     speed_dofs: Vec<NodeId>,
     speeds: Vec<f64>,
@@ -103,6 +118,20 @@ impl InputLaw<'_> {
         held.unwrap_or_else(|| {
             engine.operating_point(expand(&self.throttle, s).clamp(0.0, 1.0), true)
         })
+    }
+}
+
+/// The ports' loads over a communication step from the simulator's time `from`.
+struct PortInputs<'a> {
+    from: f64,
+    expansions: &'a [InputExpansion],
+}
+
+impl PortLaw for PortInputs<'_> {
+    fn loads(&self, t: f64, out: &mut [f64]) {
+        for (o, u) in out.iter_mut().zip(self.expansions) {
+            *o = expand(u, t - self.from);
+        }
     }
 }
 
@@ -159,6 +188,16 @@ impl Slave {
             .variables
             .iter()
             .position(|v| v.binding == Binding::Throttle);
+        let port_vrs: Vec<usize> = (0..model.ports.len())
+            .map(|j| {
+                table
+                    .variables
+                    .iter()
+                    .position(|v| v.binding == Binding::PortLoad(j))
+                    .expect("every port has its load input")
+            })
+            .collect();
+        let ports = port_vrs.len();
         Slave {
             model,
             engine,
@@ -171,7 +210,10 @@ impl Slave {
             step_vr,
             throttle_vr,
             law_inputs: None,
-            input_derivatives: [[0.0; 2]; 2],
+            input_derivatives: vec![[0.0; 2]; 2 + ports],
+            port_vrs,
+            port_expansions: vec![[0.0; 3]; ports],
+            port_loads: vec![0.0; ports],
             speed_dofs: Vec::new(),
             speeds: Vec::new(),
             rollback: SimulatorState::default(),
@@ -191,7 +233,7 @@ impl Slave {
     /// The inputs' expansions over the next communication step: `engine_torque`, `throttle`
     /// (zero without an engine model).
     fn expansions(&self) -> [InputExpansion; 2] {
-        let [d_torque, d_throttle] = self.input_derivatives;
+        let (d_torque, d_throttle) = (self.input_derivatives[0], self.input_derivatives[1]);
         [
             [self.values[1], d_torque[0], d_torque[1]],
             [
@@ -275,6 +317,10 @@ impl Slave {
                 engine.add_reciprocating_inertia(&mut model);
             }
             let mut sim = Simulator::new(&model, self.options())?;
+            for (l, &vr) in self.port_loads.iter_mut().zip(&self.port_vrs) {
+                *l = self.values[vr];
+            }
+            sim.set_port_loads(&self.port_loads)?;
             let rpm = self.param_value(&Param::InitialRpm);
             // Under an engine model: the quasi-static state under its cycle-mean torque, then
             // its torque at the initial crank angle and speed.
@@ -489,6 +535,7 @@ impl Unit for Slave {
             let input = match v.binding {
                 Binding::EngineTorque => 0,
                 Binding::Throttle => 1,
+                Binding::PortLoad(j) => 2 + j,
                 _ => {
                     return Err(SlaveError::NotSettable {
                         name: v.name.clone(),
@@ -534,19 +581,39 @@ impl Unit for Slave {
         let (full, rest) = split_step(now, t, h, Some(internal), self.stop_time)?;
         let torque = self.values[1];
         let inputs = self.expansions();
+        for (((u, l), &vr), d) in self
+            .port_expansions
+            .iter_mut()
+            .zip(self.port_loads.iter_mut())
+            .zip(&self.port_vrs)
+            .zip(&self.input_derivatives[2..])
+        {
+            *u = [self.values[vr], d[0], d[1]];
+            *l = self.values[vr];
+        }
         let sim = self
             .simulator
             .as_mut()
             .expect("initialized slaves have a simulator");
         let from = sim.time();
         let law = Self::input_law(self.engine.as_ref(), inputs, from);
+        let ports = PortInputs {
+            from,
+            expansions: &self.port_expansions,
+        };
         // The inputs at the step's end, where the next step continues when they are set again.
         let at_end = [expand(&inputs[0], h), expand(&inputs[1], h)];
         let inputs_changed = self.law_inputs.map(|x| x.map(f64::to_bits))
             != Some([inputs[0][0], inputs[1][0]].map(f64::to_bits));
         sim.snapshot_into(&mut self.rollback);
         let mut failure = None;
-        if let Some(law) = &law
+        // The ports' loads as set at this communication point (the accelerations jump with
+        // them where they changed).
+        if let Err(source) = sim.set_port_loads(&self.port_loads) {
+            failure = Some((0.0, source));
+        }
+        if failure.is_none()
+            && let Some(law) = &law
             && inputs_changed
         {
             // The inputs changed at this communication point: the torque at its start is the
@@ -562,22 +629,15 @@ impl Unit for Slave {
             if failure.is_some() {
                 break;
             }
-            let stepped = match &law {
-                Some(law) => sim.step_with(law),
-                None => sim.step(torque),
-            };
-            if let Err(source) = stepped {
+            if let Err(source) = sim.step_loaded(torque_input(&law, torque), &ports, internal) {
                 failure = Some((k as f64 * internal, source));
             }
         }
-        if failure.is_none() && rest > 0.0 {
-            let stepped = match &law {
-                Some(law) => sim.step_by_with(law, rest),
-                None => sim.step_by(torque, rest),
-            };
-            if let Err(source) = stepped {
-                failure = Some((full as f64 * internal, source));
-            }
+        if failure.is_none()
+            && rest > 0.0
+            && let Err(source) = sim.step_loaded(torque_input(&law, torque), &ports, rest)
+        {
+            failure = Some((full as f64 * internal, source));
         }
         if failure.is_none()
             && let Some(value) = sim.non_finite_state()
@@ -592,7 +652,9 @@ impl Unit for Slave {
         }
         let Some((offset, source)) = failure else {
             self.law_inputs = Some(at_end);
-            self.input_derivatives = [[0.0; 2]; 2];
+            self.input_derivatives
+                .iter_mut()
+                .for_each(|d| *d = [0.0; 2]);
             return Ok(());
         };
         sim.restore(&self.rollback)?;
@@ -632,11 +694,17 @@ impl Unit for Slave {
     fn restore(&mut self, s: &SlaveState) -> Result<(), SlaveError> {
         let mut r = s.unit_part(Kind::DrivelineFmu, self.values.len())?;
         let law_inputs = Some([r.f64()?, r.f64()?]).filter(|x| !x[0].is_nan());
-        let d = [r.f64()?, r.f64()?, r.f64()?, r.f64()?];
-        if d.iter().any(|x| !x.is_finite()) {
+        let mut input_derivatives = vec![[0.0; 2]; self.input_derivatives.len()];
+        for d in input_derivatives.as_flattened_mut() {
+            *d = r.f64()?;
+        }
+        if input_derivatives
+            .as_flattened()
+            .iter()
+            .any(|x| !x.is_finite())
+        {
             return Err(SlaveError::BadState("input derivatives not finite".into()));
         }
-        let input_derivatives = [[d[0], d[1]], [d[2], d[3]]];
         let simulator = if r.flag()? {
             Some(SimulatorState::read(&mut r)?)
         } else {

@@ -118,11 +118,15 @@ pub enum Binding {
     EngineTorque,
     /// Throttle input of the engine model inside, in [0, 1].
     Throttle,
+    /// The load input of port number `j` (the model's `ports[j]`): N·m on a rotation node, N
+    /// on a translation node.
+    PortLoad(usize),
     /// Speed of a rotation node (full coordinate = node index), rad/s.
     Speed(usize),
     /// Velocity of a translation node, m/s.
     Velocity(usize),
-    /// Angle of the input node, rad.
+    /// Angle (rad) of a rotation node or position (m) of a translation node: the input node
+    /// and the ports.
     Angle(usize),
     /// Engine FMU input: the crank speed, rad/s.
     CrankSpeed,
@@ -478,7 +482,30 @@ impl VariableTable {
                 Binding::Throttle,
             );
         }
-        for &n in &model.outputs {
+        for (j, &n) in model.ports.iter().enumerate() {
+            let node = &model.nodes[n];
+            let (field, unit, what) = match node.kind {
+                NodeKind::Rotation => ("load_torque", "N.m", "Torque"),
+                NodeKind::Translation => ("load_force", "N", "Force"),
+            };
+            push(
+                format!("{}.{field}", node.name),
+                C::Input,
+                V::Continuous,
+                VarType::Real,
+                unit,
+                Some(0.0),
+                format!(
+                    "{what} acting on port '{}' from outside (a tyre's reaction), positive in \
+                     the node's positive sense",
+                    node.name
+                ),
+                Binding::PortLoad(j),
+            );
+        }
+        // A port's speed and angle are outputs whether or not the model lists the node.
+        let port_speeds = model.ports.iter().filter(|p| !model.outputs.contains(p));
+        for &n in model.outputs.iter().chain(port_speeds) {
             let node = &model.nodes[n];
             match node.kind {
                 NodeKind::Rotation => push(
@@ -513,6 +540,23 @@ impl VariableTable {
             format!("Angle of the input node '{input}' (crank angle)"),
             Binding::Angle(model.input),
         );
+        for &n in model.ports.iter().filter(|&&p| p != model.input) {
+            let node = &model.nodes[n];
+            let (field, unit, what) = match node.kind {
+                NodeKind::Rotation => ("angle", "rad", "Angle"),
+                NodeKind::Translation => ("position", "m", "Position"),
+            };
+            push(
+                format!("{}.{field}", node.name),
+                C::Output,
+                V::Continuous,
+                VarType::Real,
+                unit,
+                None,
+                format!("{what} of port '{}'", node.name),
+                Binding::Angle(n),
+            );
+        }
         for &e in &model.torques {
             let el = &model.elements[e];
             // Forces, N (as `Simulator::element_output` reports them).

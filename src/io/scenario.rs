@@ -7,7 +7,7 @@ use crate::io::EngineFile;
 use crate::model::{MAX_MAGNITUDE, toml_syntax_message};
 use crate::transient::SolverKind;
 use crate::transient::scenario::{
-    EngineDrive, EngineOrder, Excitation, MAX_STEP, MIN_STEP, ModalDamping, Scenario,
+    EngineDrive, EngineOrder, Excitation, MAX_STEP, MIN_STEP, ModalDamping, PortLoad, Scenario,
     ScenarioError, Schedule, Summary, SummaryKind,
 };
 use serde::Deserialize;
@@ -42,6 +42,18 @@ struct Raw {
     excitation: Option<RawExcitation>,
     #[serde(default)]
     summary: Option<RawSummary>,
+    #[serde(default)]
+    port: Vec<RawPort>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawPort {
+    node: String,
+    #[serde(default)]
+    load: Option<toml::Value>,
+    #[serde(default)]
+    load_file: Option<String>,
 }
 
 #[derive(Deserialize)]
@@ -145,6 +157,13 @@ impl Scenario {
                     format!("{x:e} is out of range: at most {MAX_MAGNITUDE:e} in magnitude"),
                 ))
             }
+        };
+        // The `time, <what>` rows of a CSV file.
+        let table_file = |p: &Path, field: &str, what: &str| {
+            let text = std::fs::read_to_string(p)
+                .map_err(|e| invalid(field, format!("cannot read {}: {e}", p.display())))?;
+            read_csv_table(&text, what)
+                .map_err(|reason| invalid(field, format!("{}: {reason}", p.display())))
         };
         let duration = positive("duration", raw.duration)?;
         let output_interval = match raw.output_interval {
@@ -271,14 +290,47 @@ impl Scenario {
             )?,
             (None, Some(path)) => {
                 let field = "excitation.mean_torque_file";
-                let p = resolve(path);
-                let text = std::fs::read_to_string(&p)
-                    .map_err(|e| invalid(field, format!("cannot read {}: {e}", p.display())))?;
-                let rows = read_csv_table(&text)
-                    .map_err(|reason| invalid(field, format!("{}: {reason}", p.display())))?;
-                checked(Schedule::Table(rows), field)?
+                checked(
+                    Schedule::Table(table_file(&resolve(path), field, "torque")?),
+                    field,
+                )?
             }
         };
+        let mut ports: Vec<PortLoad> = Vec::with_capacity(raw.port.len());
+        for (i, port) in raw.port.iter().enumerate() {
+            let at = format!("port[{}]", i + 1);
+            if ports.iter().any(|p| p.node == port.node) {
+                return Err(invalid(
+                    &format!("{at}.node"),
+                    format!("port '{}' is loaded twice", port.node),
+                ));
+            }
+            let load = match (&port.load, &port.load_file) {
+                (Some(v), None) => {
+                    let field = format!("{at}.load");
+                    checked(inline(v, &field, "load")?, &field)?
+                }
+                (None, Some(path)) => {
+                    let field = format!("{at}.load_file");
+                    checked(
+                        Schedule::Table(table_file(&resolve(path), &field, "load")?),
+                        &field,
+                    )?
+                }
+                _ => {
+                    return Err(invalid(
+                        &at,
+                        "give either load (a number or a table [[time, load], ...]) or \
+                         load_file, not both"
+                            .into(),
+                    ));
+                }
+            };
+            ports.push(PortLoad {
+                node: port.node.clone(),
+                load,
+            });
+        }
         let engine = match (&ex.engine, &ex.throttle) {
             (None, None) => None,
             (None, Some(_)) => {
@@ -382,16 +434,17 @@ impl Scenario {
                 from: raw_summary.from,
                 times: raw_summary.times,
             },
+            ports,
         })
     }
 }
 
-/// Reads `time, torque` rows from CSV text (a header line and `#` comments allowed).
-fn read_csv_table(text: &str) -> Result<Vec<(f64, f64)>, String> {
+/// Reads `time, <what>` rows from CSV text (a header line and `#` comments allowed).
+fn read_csv_table(text: &str, what: &str) -> Result<Vec<(f64, f64)>, String> {
     let table = Table::parse(text, Header::Optional).map_err(|e| e.to_string())?;
     match table.rows.first() {
         Some((line, row)) if row.len() != 2 => Err(format!(
-            "line {line}: expected 'time, torque', found {} fields",
+            "line {line}: expected 'time, {what}', found {} fields",
             row.len()
         )),
         _ => Ok(table.rows.iter().map(|(_, r)| (r[0], r[1])).collect()),
@@ -405,12 +458,12 @@ mod tests {
     #[test]
     fn a_torque_table_reads_with_or_without_its_header() {
         assert_eq!(
-            read_csv_table("time,torque\n0, 1\n0.5,2\n").unwrap(),
+            read_csv_table("time,torque\n0, 1\n0.5,2\n", "torque").unwrap(),
             vec![(0.0, 1.0), (0.5, 2.0)]
         );
-        assert_eq!(read_csv_table("0,1\n").unwrap(), vec![(0.0, 1.0)]);
+        assert_eq!(read_csv_table("0,1\n", "torque").unwrap(), vec![(0.0, 1.0)]);
         assert_eq!(
-            read_csv_table("t,a,b\n0,1,2\n").unwrap_err(),
+            read_csv_table("t,a,b\n0,1,2\n", "torque").unwrap_err(),
             "line 2: expected 'time, torque', found 3 fields"
         );
     }

@@ -404,6 +404,9 @@ pub struct Model {
     pub outputs: Vec<usize>,
     /// Elements whose torque the FMU outputs.
     pub torques: Vec<usize>,
+    /// Ports: nodes where an external torque (rotation) or force (translation) set from
+    /// outside acts, in file order (the FMU's `<node>.load_torque` / `<node>.load_force`).
+    pub ports: Vec<usize>,
     /// The engine model file (`engine-model/1`) that drives the input node, as written in the
     /// model file (relative to its folder); its FMU then carries the engine inside.
     pub engine: Option<String>,
@@ -426,6 +429,11 @@ impl Model {
                     .map(|&i| self.elements[i].name().to_string())
                     .collect(),
             ),
+            ports: self
+                .ports
+                .iter()
+                .map(|&i| self.nodes[i].name.clone())
+                .collect(),
             name: self.name,
             description: self.description,
             nodes: self.nodes,
@@ -445,6 +453,7 @@ pub(super) struct RawModel {
     pub input: Option<String>,
     pub outputs: Option<Vec<String>>,
     pub torques: Option<Vec<String>>,
+    pub ports: Vec<String>,
     pub nodes: Vec<Node>,
     pub elements: Vec<Element>,
     pub loads: Vec<Load>,
@@ -465,6 +474,8 @@ struct Top {
     outputs: Option<Vec<String>>,
     #[serde(default)]
     torques: Option<Vec<String>>,
+    #[serde(default)]
+    ports: Vec<String>,
     #[serde(default)]
     engine: Option<String>,
     #[serde(default)]
@@ -581,6 +592,7 @@ impl RawModel {
             input: top.input,
             outputs: top.outputs,
             torques: top.torques,
+            ports: top.ports,
             nodes,
             elements,
             loads,

@@ -269,6 +269,21 @@ pub(super) fn validate(raw: RawModel, file: &str) -> Result<Model, ModelError> {
         None => Vec::new(),
     };
 
+    let mut ports: Vec<usize> = Vec::with_capacity(raw.ports.len());
+    for (i, name) in raw.ports.iter().enumerate() {
+        let field = format!("ports[{}]", i + 1);
+        let node = node_index(&field, name)?;
+        if ports.contains(&node) {
+            return Err(c.err(
+                "model",
+                &raw.name,
+                &field,
+                format!("node '{name}' is a port twice"),
+            ));
+        }
+        ports.push(node);
+    }
+
     let engine = match raw.engine {
         Some(path) if path.trim().is_empty() => {
             return Err(c.err(
@@ -291,6 +306,7 @@ pub(super) fn validate(raw: RawModel, file: &str) -> Result<Model, ModelError> {
         input,
         outputs,
         torques,
+        ports,
         engine,
     })
 }

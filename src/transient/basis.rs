@@ -370,6 +370,9 @@ pub(crate) struct Basis {
     pub input: Vec<f64>,
     /// `M^-1 input` in these coordinates.
     pub minv_input: Vec<f64>,
+    /// The ports' unit loads, projected (`d x ports`), and `M^-1` of each.
+    pub ports: Vec<f64>,
+    pub minv_ports: Vec<f64>,
     /// Smooth terms: measure columns (d x p) and laws.
     pub nl: Vec<f64>,
     pub smooth: Vec<Smooth>,
@@ -388,15 +391,17 @@ pub(crate) struct Basis {
     /// of a unit force of each smooth term (mode-acceleration correction of the measures).
     pub resid_input: Vec<f64>,
     pub resid_nl: Vec<f64>,
+    /// The same of a unit load at each port (couplings x ports, row-major).
+    pub resid_ports: Vec<f64>,
     /// Frequency of the highest mode the retention limits chose, Hz (pseudo-modal: the
     /// lowest modes by [`Retained`], not the static-correction modes that
     /// [`retained_modes`] adds for closed contacts; full: the model's highest).
     pub highest_hz: f64,
     /// The operator of the nominal step.
     pub op: Operator,
-    /// The measures of the switching couplings as one matrix (`switching x (d + p + 2)`,
-    /// column-major, rows padded to [`padded_rows`], [`Basis::pack_switching`]): times
-    /// `[q; g; 1; torque]` it gives each measure with its static value and
+    /// The measures of the switching couplings as one matrix (`switching x (d + p + 2 +
+    /// ports)`, column-major, rows padded to [`padded_rows`], [`Basis::pack_switching`]):
+    /// times `[q; g; 1; torque; port loads]` it gives each measure with its static value and
     /// residual-flexibility terms.
     pub switch_rows: Vec<f64>,
     /// The magnitudes of [`Basis::switch_rows`]' entries (the rounding bound of the measures
@@ -408,8 +413,9 @@ impl Basis {
     /// Fills [`Basis::switch_rows`] and its magnitudes for the couplings `switching`.
     pub(crate) fn pack_switching(&mut self, switching: &[usize]) {
         let (d, p) = (self.dim, self.smooth.len());
+        let np = self.port_count();
         let ns = padded_rows(switching.len());
-        let mut rows = vec![0.0; ns * (d + p + 2)];
+        let mut rows = vec![0.0; ns * (d + p + 2 + np)];
         for (k, &ci) in switching.iter().enumerate() {
             for i in 0..d {
                 rows[k + i * ns] = self.measure[i + ci * d];
@@ -419,6 +425,9 @@ impl Basis {
             }
             rows[k + (d + p) * ns] = self.measure_static[ci];
             rows[k + (d + p + 1) * ns] = self.resid_input[ci];
+            for j in 0..np {
+                rows[k + (d + p + 2 + j) * ns] = self.resid_ports[ci * np + j];
+            }
         }
         self.switch_rows_abs = if self.guards_crossings() {
             rows.iter().map(|x| x.abs()).collect()
@@ -426,6 +435,11 @@ impl Basis {
             Vec::new()
         };
         self.switch_rows = rows;
+    }
+
+    /// Number of ports.
+    pub(crate) fn port_count(&self) -> usize {
+        self.ports.len() / self.dim.max(1)
     }
 
     /// Whether the crossing guard serves this basis: in modal coordinates most of them stand
@@ -494,6 +508,16 @@ pub(crate) fn build(
     };
     let mut input_r = vec![0.0; n];
     asm.reduce_force(asm.input, 1.0, &mut input_r);
+    let np = asm.ports.len();
+    let ports_r: Vec<Vec<f64>> = asm
+        .ports
+        .iter()
+        .map(|&dof| {
+            let mut v = vec![0.0; n];
+            asm.reduce_force(dof, 1.0, &mut v);
+            v
+        })
+        .collect();
     let measure_norm: Vec<f64> = asm
         .couplings
         .iter()
@@ -563,6 +587,7 @@ pub(crate) fn build(
             }
             let load = project(&residual);
             let input = project(&input_r);
+            let ports: Vec<f64> = ports_r.iter().flat_map(|v| project(v)).collect();
             let mut nl = Vec::with_capacity(d * p);
             for (_, v) in sources {
                 nl.extend(project(v));
@@ -577,11 +602,13 @@ pub(crate) fn build(
             // Residual flexibility R = sum over the dropped elastic modes of phi phi^T / w^2.
             let mut resid_input = vec![0.0; nc];
             let mut resid_nl = vec![0.0; nc * p];
+            let mut resid_ports = vec![0.0; nc * np];
             for j in (rigid..n).filter(|j| !keep.contains(j)) {
                 let col = |v: &[f64]| -> f64 { (0..n).map(|i| all.shapes[(i, j)] * v[i]).sum() };
                 let l = all.eigenvalues[j];
                 let fin = col(&input_r) / l;
                 let fnl: Vec<f64> = sources.iter().map(|(_, v)| col(v) / l).collect();
+                let fports: Vec<f64> = ports_r.iter().map(|v| col(v) / l).collect();
                 for ci in 0..nc {
                     let m: f64 = asm.couplings[ci]
                         .reduced
@@ -591,6 +618,9 @@ pub(crate) fn build(
                     resid_input[ci] += m * fin;
                     for (jj, f) in fnl.iter().enumerate() {
                         resid_nl[ci * p + jj] += m * f;
+                    }
+                    for (jj, f) in fports.iter().enumerate() {
+                        resid_ports[ci * np + jj] += m * f;
                     }
                 }
             }
@@ -602,6 +632,7 @@ pub(crate) fn build(
                 rigid,
                 resid_input,
                 resid_nl,
+                resid_ports,
                 coordinates: Coordinates::Modal {
                     phi,
                     mphi,
@@ -615,6 +646,8 @@ pub(crate) fn build(
                 load,
                 minv_input: input.clone(),
                 input,
+                minv_ports: ports.clone(),
+                ports,
                 nl,
                 smooth,
                 curvature,
@@ -674,6 +707,10 @@ pub(crate) fn build(
             })?;
             let mut minv_input = vec![0.0; n];
             matvec(&mass_inv, n, n, &input_r, &mut minv_input);
+            let mut minv_ports = vec![0.0; n * np];
+            for (v, out) in ports_r.iter().zip(minv_ports.chunks_exact_mut(n)) {
+                matvec(&mass_inv, n, n, v, out);
+            }
             let mut nl = Vec::with_capacity(d * p);
             for (_, v) in sources {
                 nl.extend_from_slice(v);
@@ -690,6 +727,7 @@ pub(crate) fn build(
                 rigid,
                 resid_input: vec![0.0; nc],
                 resid_nl: vec![0.0; nc * p],
+                resid_ports: vec![0.0; nc * np],
                 coordinates: Coordinates::Physical { mass, mass_inv },
                 omega: omega_all,
                 stiffness: flat(&k),
@@ -699,6 +737,8 @@ pub(crate) fn build(
                 load: system.offset_force.clone(),
                 input: input_r,
                 minv_input,
+                ports: ports_r.concat(),
+                minv_ports,
                 nl,
                 smooth,
                 curvature,

@@ -21,6 +21,15 @@ fn across_zero(a: State, b: State) -> bool {
 /// the force of a deflection of half its gap.
 const UNLOADED: f64 = 1e-9;
 
+/// The weight of the ports in the choice of the initial rigid-body motion, relative to the
+/// kinetic energy of the driveline: the motion of least `T + PORT_INERTIA_WEIGHT sum_ports
+/// (port speed)^2` (M-normalized rigid modes, so `T` is of order one per unit of modal speed).
+/// What lies beyond a port (a vehicle, a test rig) outweighs the driveline by far; its
+/// motions that leave the ports as they are then remain free: of a differential's two wheels
+/// cut at their hubs, both turn at the carrier's speed (the spread the weight leaves is its
+/// inverse relative to the driveline's inertia, 1e-9).
+pub(crate) const PORT_INERTIA_WEIGHT: f64 = 1e9;
+
 /// A clutch damper held at zero deflection ([`ClutchSide::Held`]).
 const HELD: State = State::Clutch(ClutchState {
     side: ClutchSide::Held,
@@ -36,15 +45,18 @@ pub(super) struct Initial {
 }
 
 /// Consistent speeds for input speed `omega` (rad/s) and the quasi-static deflection under
-/// `torque`: `K(x) x = F - M a_rigid`, with `a_rigid` the uniform (rigid-body) acceleration of
-/// the unbalanced part of the loads, solved by a fixed point on the configuration. The
-/// deflection is placed by the input's rigid-body motion so that the input node's angle is
-/// `input_angle` (rad; when the input turns rigidly at all, else its angle is its deflection).
+/// `torque` and the ports' `port_loads`: `K(x) x = F - M a_rigid`, with `a_rigid` the uniform
+/// (rigid-body) acceleration of the unbalanced part of the loads, solved by a fixed point on
+/// the configuration. The deflection is placed by the input's rigid-body motion so that the
+/// input node's angle is `input_angle` (rad; when the input turns rigidly at all, else its
+/// angle is its deflection). The speeds are the rigid-body motion of least kinetic energy with
+/// the input at `omega`, the ports weighted by [`PORT_INERTIA_WEIGHT`].
 pub(super) fn quasi_static(
     asm: &Assembly,
     sources: &[(SmoothSource, Vec<f64>)],
     omega: f64,
     torque: f64,
+    port_loads: &[f64],
     input_angle: f64,
 ) -> Result<Initial, TransientError> {
     let n = asm.reduced_dim;
@@ -53,12 +65,42 @@ pub(super) fn quasi_static(
     let rigid = modes.rigid_body_count();
     let mut input = vec![0.0; n];
     asm.reduce_force(asm.input, 1.0, &mut input);
-    // The rigid-body motion of least kinetic energy with the input at omega: other free
-    // sub-systems stand still.
-    let c: Vec<f64> = (0..rigid)
-        .map(|k| (0..n).map(|i| input[i] * modes.shapes[(i, k)]).sum())
-        .collect();
-    let norm: f64 = c.iter().map(|x| x * x).sum();
+    // The rigid-body motion of least kinetic energy (ports weighted) with the input at omega:
+    // other free sub-systems stand still. Input speed b^T c of modal speeds c; minimum of
+    // c^T G c with G = I + W sum_ports a a^T under b^T c = 1: c = G^-1 b / (b^T G^-1 b).
+    let at = |v: &[f64]| -> Vec<f64> {
+        (0..rigid)
+            .map(|k| (0..n).map(|i| v[i] * modes.shapes[(i, k)]).sum())
+            .collect()
+    };
+    let b = at(&input);
+    let c = if asm.ports.is_empty() {
+        b.clone()
+    } else {
+        let mut g = vec![0.0; rigid * rigid];
+        for k in 0..rigid {
+            g[k + k * rigid] = 1.0;
+        }
+        for &port in &asm.ports {
+            let mut unit = vec![0.0; n];
+            asm.reduce_force(port, 1.0, &mut unit);
+            let a = at(&unit);
+            for (k, ak) in a.iter().enumerate() {
+                for (l, al) in a.iter().enumerate() {
+                    g[k + l * rigid] += PORT_INERTIA_WEIGHT * ak * al;
+                }
+            }
+        }
+        // (G is the identity plus a positive semi-definite sum: its factor exists for any
+        // finite modes; a mode shape that is not finite keeps the unweighted choice.)
+        let mut c = b.clone();
+        if super::dense::cholesky_in_place(&mut g, rigid).is_ok() {
+            super::dense::forward_substitute(&g, rigid, &mut c);
+            super::dense::back_substitute(&g, rigid, &mut c);
+        }
+        c
+    };
+    let norm: f64 = b.iter().zip(&c).map(|(x, y)| x * y).sum();
     // Its shape with a unit input speed (zero when the input cannot turn rigidly).
     let mut rigid_shape = vec![0.0; n];
     if norm > 0.0 {
@@ -72,6 +114,9 @@ pub(super) fn quasi_static(
     // Forces at those speeds: torque, element dampers and smooth forces.
     let system = LinearSystem::new(asm, &cfg);
     let mut force: Vec<f64> = input.iter().map(|x| x * torque).collect();
+    for (&port, &load) in asm.ports.iter().zip(port_loads) {
+        asm.reduce_force(port, load, &mut force);
+    }
     for &(i, j, cij) in &system.damping {
         force[i] -= cij * speeds[j];
     }

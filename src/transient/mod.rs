@@ -31,13 +31,13 @@ mod switching;
 
 pub use run::{Oscillation, Recording, RunError, RunOutput, cycle_mean, oscillation, run};
 pub use scenario::{
-    EngineDrive, EngineOrder, Excitation, ModalDamping, Scenario, ScenarioError, Schedule, Summary,
-    SummaryKind,
+    EngineDrive, EngineOrder, Excitation, ModalDamping, PortLoad, PortSchedules, Scenario,
+    ScenarioError, Schedule, Summary, SummaryKind,
 };
 
 pub use state::SimulatorState;
 use step::CrossingGuard;
-pub use step::TorqueLaw;
+pub use step::{PortLaw, TorqueInput, TorqueLaw};
 pub use summary::RunSummary;
 use switching::mechanical_energy;
 
@@ -150,6 +150,22 @@ pub enum TransientError {
         /// The value.
         value: f64,
     },
+    /// A port load is NaN or infinite.
+    #[error("the load at port '{port}' is not finite ({value})")]
+    PortLoadNotFinite {
+        /// The port's node.
+        port: String,
+        /// The value.
+        value: f64,
+    },
+    /// Port loads given for another number of ports.
+    #[error("{given} port loads given; the model has {ports} ports")]
+    PortCount {
+        /// How many were given.
+        given: usize,
+        /// The model's ports.
+        ports: usize,
+    },
     /// `step` was called before `initialize`.
     #[error("the simulator is not initialized (call initialize first)")]
     NotInitialized,
@@ -239,6 +255,8 @@ impl From<crate::snapshot::SnapshotError> for TransientError {
 pub struct EnergyBalance {
     /// Work done by the engine torque since `initialize`.
     pub engine_work: f64,
+    /// Work done by the ports' loads since `initialize`.
+    pub port_work: f64,
     /// Kinetic energy now.
     pub kinetic: f64,
     /// Strain energy of every coupling now (piecewise characteristics, preloads included).
@@ -256,9 +274,10 @@ pub struct EnergyBalance {
 }
 
 impl EnergyBalance {
-    /// `engine_work - (kinetic + strain + dissipated)` relative to the initial energy state.
+    /// `engine_work + port_work - (kinetic + strain + dissipated)` relative to the initial
+    /// energy state.
     pub fn residual(&self, initial: &EnergyBalance) -> f64 {
-        self.engine_work
+        self.engine_work + self.port_work
             - (self.kinetic - initial.kinetic)
             - (self.strain - initial.strain)
             - self.viscous
@@ -305,6 +324,8 @@ pub struct Simulator {
     /// The time taken by shortened steps ([`Simulator::step_by`]) since `initialize`, s.
     partial_time: f64,
     torque: f64,
+    /// The ports' loads at the current time (N·m or N, in the model's port order).
+    port_loads: Vec<f64>,
     q: Vec<f64>,
     v: Vec<f64>,
     a: Vec<f64>,
@@ -374,15 +395,16 @@ struct Workspace {
     solution: Vec<f64>,
     scratch: Vec<f64>,
     /// The switching couplings' measures at the end of the trial step, and the vector
-    /// `[q1; g1; 1; torque]` that gives them ([`Basis::switch_rows`]).
+    /// `[q1; g1; 1; torque; port loads]` that gives them ([`Basis::switch_rows`]).
     ends: Vec<f64>,
     packed: Vec<f64>,
     /// The rounding bounds of the switching measures, then the inverses of the crossing
     /// guard's margins (per switching coupling).
     magnitudes: Vec<f64>,
     energy1: EnergyBalance,
-    /// The engine torque at the end of the trial step.
+    /// The engine torque and the ports' loads at the end of the trial step.
     torque1: f64,
+    port_loads1: Vec<f64>,
 }
 
 impl Simulator {
@@ -454,6 +476,7 @@ impl Simulator {
             });
         }
         let key = Configuration::default_for(&assembly);
+        let np = assembly.ports.len();
         let v = |len: usize| vec![0.0; len];
         let ws = Workspace {
             q1: v(n),
@@ -473,12 +496,13 @@ impl Simulator {
             solution: v(measures::PREDICTOR * p),
             scratch: v(n * n),
             ends: v(basis::padded_rows(switching.len())),
-            packed: v(n + p + 2),
+            packed: v(n + p + 2 + np),
             magnitudes: v(basis::padded_rows(switching.len())),
             energy1: EnergyBalance::default(),
             torque1: 0.0,
+            port_loads1: v(np),
         };
-        let guard = CrossingGuard::new(n + p + 1);
+        let guard = CrossingGuard::new(n + p + 1 + np);
         Ok(Simulator {
             assembly,
             options,
@@ -493,6 +517,7 @@ impl Simulator {
             steps: 0,
             partial_time: 0.0,
             torque: 0.0,
+            port_loads: v(np),
             q: v(n),
             v: v(basis::padded_rows(n)), // swapped with `ws.v1`
             a: v(n),
@@ -537,9 +562,13 @@ impl Simulator {
     }
 
     /// Sets t = 0, every node at the rigid-body speed consistent with `initial_rpm` at the
-    /// input node, and the deflections of the quasi-static state under `engine_torque` and the
-    /// loads at that speed (uniform acceleration when they do not balance), the input node at
-    /// angle 0 ([`Simulator::initialize_at`]).
+    /// input node, and the deflections of the quasi-static state under `engine_torque`, the
+    /// ports' loads ([`Simulator::set_port_loads`]) and the loads at that speed (uniform
+    /// acceleration when they do not balance), the input node at angle 0
+    /// ([`Simulator::initialize_at`]). Of the rigid-body motions that turn the input at its
+    /// speed, the one of least kinetic energy with the ports counted as carrying a large
+    /// inertia ([`initial::PORT_INERTIA_WEIGHT`]): the wheels of a driveline cut at its hubs
+    /// turn together, as on the road, and other free parts stand still.
     pub fn initialize(
         &mut self,
         initial_rpm: f64,
@@ -572,6 +601,7 @@ impl Simulator {
             &self.sources,
             omega,
             engine_torque,
+            &self.port_loads,
             initial_angle,
         )?;
         if let Some(w) = &init.warning {
@@ -619,6 +649,51 @@ impl Simulator {
     /// The engine torque at the current time, N·m.
     pub fn engine_torque(&self) -> f64 {
         self.torque
+    }
+
+    /// Sets the ports' loads (N·m at a rotation node, N at a translation node, in the model's
+    /// port order) from now on: held by the steps that follow, unless a step takes them from
+    /// a [`PortLaw`] ([`Simulator::step_loaded`]). Before [`Simulator::initialize`] they are
+    /// the loads its quasi-static state is under; after it the accelerations jump with them.
+    pub fn set_port_loads(&mut self, loads: &[f64]) -> Result<(), TransientError> {
+        self.check_port_loads(loads)?;
+        if self.initialized {
+            let b = &self.bases[self.current];
+            let d = b.dim;
+            for (j, (&new, old)) in loads.iter().zip(&self.port_loads).enumerate() {
+                let change = new - old;
+                if change != 0.0 {
+                    let column = &b.minv_ports[j * d..(j + 1) * d];
+                    for (a, m) in self.a[..d].iter_mut().zip(column) {
+                        *a += m * change;
+                    }
+                }
+            }
+        }
+        self.port_loads.copy_from_slice(loads);
+        Ok(())
+    }
+
+    /// The ports' loads at the current time.
+    pub fn port_loads(&self) -> &[f64] {
+        &self.port_loads
+    }
+
+    /// `loads` when there is one per port and each is finite, else the error naming it.
+    fn check_port_loads(&self, loads: &[f64]) -> Result<(), TransientError> {
+        if loads.len() != self.port_loads.len() {
+            return Err(TransientError::PortCount {
+                given: loads.len(),
+                ports: self.port_loads.len(),
+            });
+        }
+        match loads.iter().position(|x| !x.is_finite()) {
+            None => Ok(()),
+            Some(j) => Err(TransientError::PortLoadNotFinite {
+                port: self.assembly.dofs[self.assembly.ports[j]].name.clone(),
+                value: loads[j],
+            }),
+        }
     }
 
     /// Simulated time, s.
@@ -705,8 +780,13 @@ impl Simulator {
     fn measure_at(&self, b: &Basis, coupling: usize, q: &[f64], g: &[f64]) -> f64 {
         let col = &b.measure[coupling * b.dim..(coupling + 1) * b.dim];
         let p = g.len();
+        let np = self.port_loads.len();
         dot(col, &q[..b.dim]) + b.measure_static[coupling] + b.resid_input[coupling] * self.torque
             - dot(&b.resid_nl[coupling * p..(coupling + 1) * p], g)
+            + dot(
+                &b.resid_ports[coupling * np..(coupling + 1) * np],
+                &self.port_loads,
+            )
     }
 
     /// The assembly.
@@ -790,6 +870,8 @@ impl Simulator {
         out.steps = self.steps;
         out.partial_time = self.partial_time;
         out.torque = self.torque;
+        out.port_loads.clear();
+        out.port_loads.extend_from_slice(&self.port_loads);
         out.switches = self.switches;
         out.configuration.clear();
         if self.initialized {
@@ -815,6 +897,7 @@ impl Simulator {
         }
         out.energy = [
             self.energy.engine_work,
+            self.energy.port_work,
             self.energy.viscous,
             self.energy.modal,
             self.energy.hysteresis,
@@ -844,6 +927,7 @@ impl Simulator {
         if s.reduced_dim as usize != self.assembly.reduced_dim
             || s.couplings as usize != self.assembly.couplings.len()
             || s.g.len() != self.sources.len()
+            || s.port_loads.len() != self.port_loads.len()
         {
             return Err(TransientError::State(
                 "the state belongs to a different model".into(),
@@ -892,10 +976,12 @@ impl Simulator {
         self.steps = s.steps;
         self.partial_time = s.partial_time;
         self.torque = s.torque;
+        self.port_loads.copy_from_slice(&s.port_loads);
         self.switches = s.switches;
-        let [w, vi, mo, hy, dr, ro] = s.energy;
+        let [w, pw, vi, mo, hy, dr, ro] = s.energy;
         self.energy = EnergyBalance {
             engine_work: w,
+            port_work: pw,
             viscous: vi,
             modal: mo,
             hysteresis: hy,
@@ -1085,6 +1171,11 @@ impl Simulator {
         let r = &mut self.ws.r;
         for i in 0..d {
             r[i] = b.load[i] + b.input[i] * self.torque;
+        }
+        for (column, &load) in b.ports.chunks_exact(d).zip(&self.port_loads) {
+            for i in 0..d {
+                r[i] += column[i] * load;
+            }
         }
         matvec(&b.damping, d, d, &self.v, &mut self.ws.y);
         for i in 0..d {

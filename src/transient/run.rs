@@ -6,7 +6,7 @@
 
 use super::scenario::{ModalDamping, Scenario, SummaryKind};
 use super::summary::{Backout, MeshRattle, Named, Rattle, RunSummary, SpeedPhase, Surging};
-use super::{Simulator, SolverOptions, TransientError};
+use super::{PortLaw, Simulator, SolverOptions, TorqueInput, TransientError};
 use crate::assembly::{ElementId, LawSpec, NodeId};
 use crate::laws::{self, ClutchSide, MeshState, State};
 use crate::modal::{self, RIGID_BODY_HZ};
@@ -42,7 +42,8 @@ pub enum RunError {
 pub struct Recording {
     /// Column names: `time`, `<node>.speed`/`<node>.velocity`, `<element>.torque`, then the
     /// extras `<node>.rpm`, `<clutch>.stage`, `<mesh>.contact`, `engine.torque` and the input
-    /// node's (the crank's) angle `<input>.angle`.
+    /// node's (the crank's) angle `<input>.angle`, and the load of each port
+    /// (`<port>.load_torque` or `<port>.load_force`).
     pub columns: Vec<String>,
     /// Rows of values.
     pub rows: Vec<Vec<f64>>,
@@ -80,6 +81,10 @@ pub fn run(
         sim.set_mode_damping(list)?;
     }
     let ex = &scenario.excitation;
+    let ports = scenario.port_schedules(model);
+    let mut port_loads = vec![0.0; ports.0.len()];
+    ports.loads(0.0, &mut port_loads);
+    sim.set_port_loads(&port_loads)?;
     sim.initialize_at(
         scenario.initial_rpm,
         ex.initial_mean(scenario.initial_rpm * std::f64::consts::PI / 30.0),
@@ -131,6 +136,13 @@ pub fn run(
     }
     columns.push("engine.torque".to_string());
     columns.push(format!("{}.angle", asm.dofs[input.index()].name));
+    for port in asm.ports() {
+        let d = &asm.dofs[port.index()];
+        columns.push(match d.kind {
+            NodeKind::Rotation => format!("{}.load_torque", d.name),
+            NodeKind::Translation => format!("{}.load_force", d.name),
+        });
+    }
 
     let record = |sim: &Simulator| -> Vec<f64> {
         let mut row = Vec::with_capacity(columns.len());
@@ -163,6 +175,7 @@ pub fn run(
         }
         row.push(sim.engine_torque());
         row.push(sim.angle(input));
+        row.extend_from_slice(sim.port_loads());
         row
     };
 
@@ -205,7 +218,7 @@ pub fn run(
         .fold((0, 0.0f64), |m, (i, f)| if f > m.1 { (i, f) } else { m });
     let mut largest_load = largest_road(&sim, initial_loads);
     for k in 1..=total {
-        sim.step_with(ex)?;
+        sim.step_loaded(TorqueInput::Law(ex), &ports, dt)?;
         let torque = sim.engine_torque();
         if let Some(value) = sim.non_finite_state() {
             let (i, load) = largest_load;

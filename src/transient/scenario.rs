@@ -6,7 +6,7 @@
 //! the command line names none), `max_frequency`, `modal_damping` as a list (one ratio per
 //! elastic mode), `[excitation] mean_torque_file` (CSV of time, torque) and `[summary]`.
 
-use super::{SolverKind, SolverOptions};
+use super::{PortLaw, SolverKind, SolverOptions};
 use crate::engine::Engine;
 use crate::model::{Model, NodeKind};
 use serde::Deserialize;
@@ -280,6 +280,29 @@ pub struct Scenario {
     pub excitation: Excitation,
     /// Summary measurement.
     pub summary: Summary,
+    /// Loads at the model's ports (`[[port]]`; a port not listed carries none).
+    pub ports: Vec<PortLoad>,
+}
+
+/// The load at one of the model's ports over the run.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PortLoad {
+    /// The port's node.
+    pub node: String,
+    /// Its load, N·m (rotation) or N (translation).
+    pub load: Schedule,
+}
+
+/// The ports' loads of a scenario, in the model's port order, as a [`PortLaw`].
+#[derive(Debug, Clone, PartialEq)]
+pub struct PortSchedules(pub Vec<Schedule>);
+
+impl PortLaw for PortSchedules {
+    fn loads(&self, t: f64, out: &mut [f64]) {
+        for (o, s) in out.iter_mut().zip(&self.0) {
+            *o = s.at(t);
+        }
+    }
 }
 
 impl Scenario {
@@ -323,6 +346,32 @@ impl Scenario {
         if let Some(drive) = &self.excitation.engine {
             drive.engine.add_reciprocating_inertia(&mut model);
         }
+        for (i, port) in self.ports.iter().enumerate() {
+            let named = model
+                .ports
+                .iter()
+                .any(|&p| model.nodes[p].name == port.node);
+            if !named {
+                let ports: Vec<&str> = model
+                    .ports
+                    .iter()
+                    .map(|&p| model.nodes[p].name.as_str())
+                    .collect();
+                return Err(invalid(
+                    &format!("port[{}].node", i + 1),
+                    format!(
+                        "'{}' is not a port of model '{}' (its ports: {})",
+                        port.node,
+                        model.name,
+                        if ports.is_empty() {
+                            "none".to_string()
+                        } else {
+                            ports.join(", ")
+                        }
+                    ),
+                ));
+            }
+        }
         for name in &self.summary.nodes {
             if model.node_index(name).is_none() {
                 return Err(invalid(
@@ -332,6 +381,23 @@ impl Scenario {
             }
         }
         Ok(model)
+    }
+
+    /// The ports' loads in `model`'s port order (checked by [`Scenario::apply_to`]; a port
+    /// the scenario does not load carries none).
+    pub fn port_schedules(&self, model: &Model) -> PortSchedules {
+        PortSchedules(
+            model
+                .ports
+                .iter()
+                .map(|&p| {
+                    self.ports
+                        .iter()
+                        .find(|l| l.node == model.nodes[p].name)
+                        .map_or(Schedule::Constant(0.0), |l| l.load.clone())
+                })
+                .collect(),
+        )
     }
 
     /// Solver options of the scenario (the command line may override them); the retained

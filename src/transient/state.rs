@@ -1,6 +1,6 @@
 //! The simulator's dynamic state, written in the one state format ([`crate::snapshot`]): the
 //! dimensions (to reject a state of another model), the step count, the time of shortened
-//! steps, the held torque, the switch count, the configuration (one tag byte and one stage
+//! steps, the held torque, the ports' loads, the switch count, the configuration (one tag byte and one stage
 //! byte per coupling), the basis coordinates, velocities, accelerations and smooth forces, the
 //! energy accumulators and the Newton predictor of the next step (empty, or the linearization
 //! of the smooth forces `[w_a; g'(w_a); g(w_a)]` and the rates of the last three steps).
@@ -20,6 +20,7 @@ pub struct SimulatorState {
     /// The time of shortened steps.
     pub(super) partial_time: f64,
     pub(super) torque: f64,
+    pub(super) port_loads: Vec<f64>,
     pub(super) switches: u64,
     pub(super) configuration: Vec<State>,
     pub(super) q: Vec<f64>,
@@ -27,7 +28,7 @@ pub struct SimulatorState {
     pub(super) a: Vec<f64>,
     pub(super) g: Vec<f64>,
     pub(super) predictor: Vec<f64>,
-    pub(super) energy: [f64; 6],
+    pub(super) energy: [f64; 7],
 }
 
 fn state_tag(s: State) -> (u8, u8) {
@@ -83,6 +84,7 @@ impl SimulatorState {
         w.u64(self.steps);
         w.f64(self.partial_time);
         w.f64(self.torque);
+        w.f64s(&self.port_loads);
         w.u64(self.switches);
         w.u32(self.configuration.len() as u32);
         for s in &self.configuration {
@@ -108,6 +110,7 @@ impl SimulatorState {
         let steps = r.u64()?;
         let partial_time = r.f64()?;
         let torque = r.f64()?;
+        let port_loads = r.f64s()?;
         let switches = r.u64()?;
         let nc = r.u32()? as usize;
         if nc != couplings as usize {
@@ -119,7 +122,7 @@ impl SimulatorState {
             configuration.push(tag_state(tag, stage).ok_or_else(|| bad("unknown state tag"))?);
         }
         let (q, v, a, g) = (r.f64s()?, r.f64s()?, r.f64s()?, r.f64s()?);
-        let mut energy = [0.0; 6];
+        let mut energy = [0.0; 7];
         for e in &mut energy {
             *e = r.f64()?;
         }
@@ -131,6 +134,7 @@ impl SimulatorState {
             steps,
             partial_time,
             torque,
+            port_loads,
             switches,
             configuration,
             q,
@@ -173,6 +177,7 @@ mod tests {
             steps: 7,
             partial_time: 2.5e-5,
             torque: 12.5,
+            port_loads: vec![-40.0, -41.5],
             switches: 2,
             configuration: vec![State::Mesh(MeshState::Open)],
             q: vec![1.0, 2.0],
@@ -180,7 +185,7 @@ mod tests {
             a: vec![0.0, 1.0],
             g: vec![3.0],
             predictor: vec![0.25, 4.0],
-            energy: [1.0, 2.0, 3.0, 4.0, 5.0, 6.0],
+            energy: [1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 7.0],
         };
         let b = s.to_bytes();
         assert_eq!(SimulatorState::from_bytes(&b).unwrap(), s);

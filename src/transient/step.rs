@@ -23,13 +23,37 @@ struct Step<'a> {
 
 /// How the engine torque acts over a step.
 #[derive(Clone, Copy)]
-enum Drive<'a> {
+pub enum TorqueInput<'a> {
     /// Held at this value from the step's start (a zero-order hold: an FMU's input).
     Held(f64),
     /// Given by a law of time and the crank's angle and speed, taken at the end of the step
     /// (and of each part of it), as the trapezoidal rule of the average-acceleration scheme
     /// takes every force.
     Law(&'a dyn TorqueLaw),
+}
+
+/// What drives a step: the engine torque, and the ports' loads (held when no law gives them).
+#[derive(Clone, Copy)]
+struct Drive<'a> {
+    torque: TorqueInput<'a>,
+    ports: Option<&'a dyn PortLaw>,
+}
+
+impl<'a> Drive<'a> {
+    fn torque(torque: TorqueInput<'a>) -> Drive<'a> {
+        Drive {
+            torque,
+            ports: None,
+        }
+    }
+}
+
+/// The loads at a model's ports as functions of time, for [`Simulator::step_loaded`]: taken
+/// at the end of the step and of each part of it, as a [`TorqueLaw`]'s torque is.
+pub trait PortLaw {
+    /// The load of each port (N·m at a rotation node, N at a translation node, in the
+    /// model's port order) at time `t` (s), into `out` (one value per port).
+    fn loads(&self, t: f64, out: &mut [f64]);
 }
 
 /// An engine torque given as a function of time and of the input node's angle and speed (the
@@ -189,7 +213,10 @@ impl Simulator {
     /// Advances one internal step of `options.step` with the engine torque held at
     /// `engine_torque` over the step.
     pub fn step(&mut self, engine_torque: f64) -> Result<(), TransientError> {
-        self.dispatch(Drive::Held(engine_torque), self.options.step)
+        self.dispatch(
+            Drive::torque(TorqueInput::Held(engine_torque)),
+            self.options.step,
+        )
     }
 
     /// Advances one internal step of `options.step` with the engine torque of `law` at the
@@ -199,7 +226,7 @@ impl Simulator {
     /// at the step's start is the one the simulator holds: after [`Simulator::initialize`],
     /// set it with [`Simulator::set_torque`] to the law's value at the initial time and angle.
     pub fn step_with(&mut self, law: &dyn TorqueLaw) -> Result<(), TransientError> {
-        self.dispatch(Drive::Law(law), self.options.step)
+        self.dispatch(Drive::torque(TorqueInput::Law(law)), self.options.step)
     }
 
     /// Advances by `length` in `(0, options.step]` with the engine torque held: a step of
@@ -207,14 +234,34 @@ impl Simulator {
     /// that is not a multiple of the internal step) factorizes its own Newmark operator, as the
     /// rest of a step after a switch does, and adds to [`Simulator::time`] what it took.
     pub fn step_by(&mut self, engine_torque: f64, length: f64) -> Result<(), TransientError> {
-        self.step_shortened(Drive::Held(engine_torque), length)
+        self.step_shortened(Drive::torque(TorqueInput::Held(engine_torque)), length)
     }
 
     /// [`Simulator::step_by`] with the engine torque of `law` at the step's end, as
     /// [`Simulator::step_with`] takes it: the shortened rest of a communication step under an
     /// engine model.
     pub fn step_by_with(&mut self, law: &dyn TorqueLaw, length: f64) -> Result<(), TransientError> {
-        self.step_shortened(Drive::Law(law), length)
+        self.step_shortened(Drive::torque(TorqueInput::Law(law)), length)
+    }
+
+    /// Advances by `length` in `(0, options.step]` (a step of `options.step` is a nominal
+    /// one, as [`Simulator::step`] takes) with the engine torque `torque` and the ports' loads
+    /// of `ports` at the end of the step and of each part of it (the loads at the step's start
+    /// are the current ones: after [`Simulator::initialize`], set them with
+    /// [`Simulator::set_port_loads`] to the law's values at the initial time).
+    pub fn step_loaded(
+        &mut self,
+        torque: TorqueInput,
+        ports: &dyn PortLaw,
+        length: f64,
+    ) -> Result<(), TransientError> {
+        self.step_shortened(
+            Drive {
+                torque,
+                ports: Some(ports),
+            },
+            length,
+        )
     }
 
     /// A step of `length` in `(0, options.step]` under `drive`.
@@ -251,7 +298,7 @@ impl Simulator {
         if !self.initialized {
             return Err(TransientError::NotInitialized);
         }
-        if let Drive::Held(engine_torque) = drive {
+        if let TorqueInput::Held(engine_torque) = drive.torque {
             self.set_torque(engine_torque)?;
         }
         let start = self.time();
@@ -309,7 +356,8 @@ impl Simulator {
     /// [`Simulator::advance`] of length `h` from time `from` under `drive`: a held torque is
     /// the current one; a law's torque is the one at the end, `T(from + h, angle1)`, with the
     /// crank angle `angle1` the step reaches under it, found by fixed-point iteration from the
-    /// angle extrapolated from the start (angle, speed and acceleration).
+    /// angle extrapolated from the start (angle, speed and acceleration). The ports' loads are
+    /// the current ones, or their law's at the end.
     #[inline(always)]
     fn advance_driven<S: pulp::Simd>(
         &mut self,
@@ -319,11 +367,21 @@ impl Simulator {
         drive: Drive,
         from: f64,
     ) -> Result<(), TransientError> {
-        let law = match drive {
-            Drive::Held(_) => return self.advance(simd, h, nominal, self.torque),
-            Drive::Law(law) => law,
-        };
         let end = from + h;
+        match drive.ports {
+            None => self.ws.port_loads1.copy_from_slice(&self.port_loads),
+            Some(ports) => {
+                let mut loads = std::mem::take(&mut self.ws.port_loads1);
+                ports.loads(end, &mut loads);
+                let checked = self.check_port_loads(&loads);
+                self.ws.port_loads1 = loads;
+                checked?;
+            }
+        }
+        let law = match drive.torque {
+            TorqueInput::Held(_) => return self.advance(simd, h, nominal, self.torque),
+            TorqueInput::Law(law) => law,
+        };
         let input = self.assembly.input;
         if !law.depends_on_state() {
             return self.advance(simd, h, nominal, self.checked(law.torque(end, 0.0, 0.0))?);
@@ -402,6 +460,7 @@ impl Simulator {
                 r[i] =
                     vp[i] + hh * (load[i] + input[i] * tau - stiffness[i] * (q0[i] + hh * v0[i]));
             }
+            add_port_loads(&b.ports, &ws.port_loads1, hh, r);
         } else {
             for i in 0..d {
                 ws.vp[i] = v0[i] + hh * a0[i];
@@ -415,6 +474,7 @@ impl Simulator {
             for i in 0..d {
                 ws.r[i] += hh * (b.load[i] + b.input[i] * tau - ws.y[i]);
             }
+            add_port_loads(&b.ports, &ws.port_loads1, hh, &mut ws.r[..d]);
         }
         // The linear part of the step (smooth forces of the step excluded).
         op.linear(d, p, &ws.r, &mut ws.lin);
@@ -465,6 +525,14 @@ impl Simulator {
             // The trapezoidal rule's work of the torque (mean of the step's two ends).
             let mean_torque = 0.5 * (self.torque + tau);
             e.engine_work += h * mean_torque * dot(&b.input[..d], &ws.t[..d]);
+            for ((column, l0), l1) in b
+                .ports
+                .chunks_exact(d)
+                .zip(&self.port_loads)
+                .zip(&ws.port_loads1)
+            {
+                e.port_work += h * 0.5 * (l0 + l1) * dot(column, &ws.t[..d]);
+            }
             for j in 0..p {
                 let dm = h * dot(&b.nl[j * d..(j + 1) * d], &ws.t[..d]);
                 let work = 0.5 * (self.g[j] + ws.g1[j]) * dm;
@@ -494,6 +562,7 @@ impl Simulator {
         std::mem::swap(&mut self.g, &mut ws.g1);
         self.energy = ws.energy1;
         self.torque = ws.torque1;
+        std::mem::swap(&mut self.port_loads, &mut ws.port_loads1);
     }
 
     /// The earliest coupling leaving its state during the trial step (from the current state
@@ -507,13 +576,15 @@ impl Simulator {
         let b = &self.bases[self.current];
         let d = b.dim;
         let p = self.ws.g1.len();
-        let x = &mut self.ws.packed[..d + p + 2];
+        let np = self.port_loads.len();
+        let x = &mut self.ws.packed[..d + p + 2 + np];
         x[..d].copy_from_slice(&self.ws.q1[..d]);
         x[d..d + p].copy_from_slice(&self.ws.g1);
         x[d + p] = 1.0;
         x[d + p + 1] = self.ws.torque1;
+        x[d + p + 2..].copy_from_slice(&self.ws.port_loads1);
         let rows = basis::padded_rows(self.switching.len());
-        matvec(&b.switch_rows, rows, d + p + 2, x, &mut self.ws.ends);
+        matvec(&b.switch_rows, rows, d + p + 2 + np, x, &mut self.ws.ends);
         let mut best: Option<(usize, f64, State)> = None;
         for (&ci, &d1) in self.switching.iter().zip(&self.ws.ends) {
             let (lo, hi) = b.bounds[ci];
@@ -554,10 +625,19 @@ impl Simulator {
         }
         let d = self.bases[self.current].dim;
         let p = self.ws.g1.len();
-        let (weights, reference) = (&guard.weights[..d + p + 1], &guard.reference[..d + p + 1]);
-        let total = weighted_distance(&weights[..d], &self.ws.q1[..d], &reference[..d])
+        let np = self.port_loads.len();
+        let len = d + p + 1 + np;
+        let (weights, reference) = (&guard.weights[..len], &guard.reference[..len]);
+        let mut total = weighted_distance(&weights[..d], &self.ws.q1[..d], &reference[..d])
             + weighted_distance(&weights[d..d + p], &self.ws.g1, &reference[d..d + p])
             + weights[d + p] * (self.ws.torque1 - reference[d + p]).abs();
+        if np > 0 {
+            total += weighted_distance(
+                &weights[d + p + 1..],
+                &self.ws.port_loads1,
+                &reference[d + p + 1..],
+            );
+        }
         // The sum's own rounding (a relative (d + p + 2) epsilon, taken four times over).
         let guard = &mut self.guard;
         if total * (1.0 + rounding_factor(d + p)) < 1.0 {
@@ -579,6 +659,7 @@ impl Simulator {
         let b = &self.bases[self.current];
         let d = b.dim;
         let p = self.ws.g1.len();
+        let np = self.port_loads.len();
         let rows = basis::padded_rows(self.switching.len());
         if rows == 0 {
             return;
@@ -586,11 +667,11 @@ impl Simulator {
         // Each measure's rounding: at most (d + p + 2) epsilon times the sum of the magnitudes
         // of its terms (taken four times over; twice: for the measure here and the one the
         // guarded step would compute).
-        let x = &mut self.ws.packed[..d + p + 2];
+        let x = &mut self.ws.packed[..d + p + 2 + np];
         x.iter_mut().for_each(|v| *v = v.abs());
         let magnitudes = &mut self.ws.magnitudes[..rows];
-        matvec(&b.switch_rows_abs, rows, d + p + 2, x, magnitudes);
-        let eps = rounding_factor(d + p);
+        matvec(&b.switch_rows_abs, rows, d + p + 2 + np, x, magnitudes);
+        let eps = rounding_factor(d + p + np);
         let guard = &mut self.guard;
         // The inverse margins (in place of the magnitudes; zero for padded rows and measures
         // without a bound on the near side).
@@ -618,18 +699,33 @@ impl Simulator {
                 return;
             };
         }
-        // w_j = max_k |R_kj| / m_k over the columns of q, g and the torque (the constant's
-        // column is skipped).
-        let weights = &mut guard.weights[..d + p + 1];
+        // w_j = max_k |R_kj| / m_k over the columns of q, g, the torque and the port loads
+        // (the constant's column is skipped).
+        let weights = &mut guard.weights[..d + p + 1 + np];
         let column = |j: usize| &b.switch_rows_abs[j * rows..(j + 1) * rows];
         for (j, w) in weights[..d + p].iter_mut().enumerate() {
             *w = scaled_max(column(j), magnitudes);
         }
-        weights[d + p] = scaled_max(column(d + p + 1), magnitudes);
+        for (j, w) in weights[d + p..].iter_mut().enumerate() {
+            *w = scaled_max(column(d + p + 1 + j), magnitudes);
+        }
         guard.reference[..d].copy_from_slice(&self.ws.q1[..d]);
         guard.reference[d..d + p].copy_from_slice(&self.ws.g1);
         guard.reference[d + p] = self.ws.torque1;
+        guard.reference[d + p + 1..d + p + 1 + np].copy_from_slice(&self.ws.port_loads1);
         guard.valid = true;
         guard.cleared = false;
+    }
+}
+
+/// `r += hh * sum_j column_j * load_j` over the ports' load columns (`d` values each).
+#[inline(always)]
+fn add_port_loads(columns: &[f64], loads: &[f64], hh: f64, r: &mut [f64]) {
+    let d = r.len();
+    for (column, &load) in columns.chunks_exact(d).zip(loads) {
+        let scaled = hh * load;
+        for (ri, c) in r.iter_mut().zip(column) {
+            *ri += c * scaled;
+        }
     }
 }
