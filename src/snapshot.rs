@@ -26,6 +26,8 @@ pub enum Kind {
     DrivelineFmu,
     /// An instance of the engine FMU.
     EngineFmu,
+    /// An instance of the vehicle FMU.
+    VehicleFmu,
 }
 
 impl Kind {
@@ -34,6 +36,7 @@ impl Kind {
             Kind::Simulator => 0,
             Kind::DrivelineFmu => 1,
             Kind::EngineFmu => 2,
+            Kind::VehicleFmu => 3,
         }
     }
 
@@ -42,6 +45,7 @@ impl Kind {
             0 => Kind::Simulator,
             1 => Kind::DrivelineFmu,
             2 => Kind::EngineFmu,
+            3 => Kind::VehicleFmu,
             _ => return None,
         })
     }
@@ -65,6 +69,7 @@ impl Kind {
             Kind::Simulator => "a simulator",
             Kind::DrivelineFmu => "a driveline FMU",
             Kind::EngineFmu => "an engine FMU",
+            Kind::VehicleFmu => "a vehicle FMU",
         }
     }
 }

@@ -169,3 +169,82 @@ fn the_example_vehicle_reads_and_bad_values_are_named() {
         "{unknown}"
     );
 }
+
+/// The vehicle FMU's unit steps the vehicle as the layer does, bit for bit: held wheel speeds
+/// and, with FMI 2 input derivatives, speeds going linearly over the step; its outputs are the
+/// forces at the inputs as they are; bad values are refused naming the variable.
+#[test]
+fn the_vehicle_fmu_is_the_vehicle() {
+    use driveline::fmi::unit::Unit;
+    use driveline::fmi::variables::VarType;
+    use driveline::fmi::vehicle_unit::VehicleUnit;
+    use driveline::io::vehicle_file::DEFAULT_VEHICLE_TOML;
+    let table = VehicleFile::table(DEFAULT_VEHICLE_TOML, "v.toml").unwrap();
+    let mut unit = VehicleUnit::new(table, "v.toml").unwrap();
+    let vr =
+        |unit: &VehicleUnit, name: &str| unit.table().by_name(name).expect(name).value_reference;
+    let (left, right, grade, v0) = (
+        vr(&unit, "front_left.speed"),
+        vr(&unit, "front_right.speed"),
+        vr(&unit, "grade"),
+        vr(&unit, "initial_velocity"),
+    );
+    let outputs = [
+        vr(&unit, "front_left.torque"),
+        vr(&unit, "front_left.slip"),
+        vr(&unit, "rear_right.speed"),
+        vr(&unit, "vehicle.velocity"),
+        vr(&unit, "vehicle.position"),
+    ];
+    unit.set(&[v0, grade], &[5.0, 0.03], VarType::Real).unwrap();
+    let e = unit
+        .set(&[grade], &[2.0], VarType::Real)
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("'grade' = 2") && e.contains("pi/2"), "{e}");
+    let mass = vr(&unit, "mass");
+    unit.set(&[mass], &[-1.0], VarType::Real).unwrap();
+    let e = unit.exit_initialization().unwrap_err().to_string();
+    assert!(e.contains("mass = -1") && e.contains("'mass'"), "{e}");
+    unit.set(&[mass], &[1270.0], VarType::Real).unwrap();
+    unit.exit_initialization().unwrap();
+    let spec = VehicleFile::default_vehicle().spec;
+    let mut car = Vehicle::new(spec, 5.0);
+    let h = 1e-3;
+    for k in 0..200 {
+        let t = k as f64 * h;
+        let speed = 5.0 / 0.287 * (1.0 + 0.05 * (t / 0.2).min(1.0)) + 3.0 * t;
+        let slope = 3.0;
+        unit.set(&[left, right], &[speed, speed], VarType::Real)
+            .unwrap();
+        let to = if k % 2 == 0 {
+            speed
+        } else {
+            unit.set_input_derivatives(&[left, right], &[1, 1], &[slope, slope])
+                .unwrap();
+            speed + slope * h
+        };
+        unit.do_step(t, h).unwrap();
+        car.advance(h, [speed; WHEELS], [to; WHEELS], 0.03);
+        let mut out = [0.0; 5];
+        unit.get(&outputs, &mut out, VarType::Real).unwrap();
+        let at = car.state_at([speed; WHEELS]);
+        let forces = car.forces(&at, 0.03);
+        let expected = [
+            -forces.fx[0] * spec.front.tyre.radius,
+            at.slip[0],
+            at.wheel_speed[3],
+            at.velocity,
+            at.position,
+        ];
+        assert_eq!(
+            out.map(f64::to_bits),
+            expected.map(f64::to_bits),
+            "step {k}"
+        );
+    }
+    // The car drives: its front tyres push it forward up the grade.
+    let mut out = [0.0; 5];
+    unit.get(&outputs, &mut out, VarType::Real).unwrap();
+    assert!(out[0] < 0.0 && out[1] > 0.0 && out[3] > 5.0, "{out:?}");
+}

@@ -182,15 +182,29 @@ impl Fmu2 {
     /// `fmi2SetupExperiment` (start time 0, no tolerance, no stop time), then enter and exit
     /// initialization mode.
     pub fn initialize(&mut self) -> Result<(), ImportError> {
+        self.enter_initialization()?;
+        self.exit_initialization()
+    }
+
+    /// `fmi2SetupExperiment` (start time 0, no tolerance, no stop time), then
+    /// `fmi2EnterInitializationMode`: inputs set now are the initial state's.
+    pub fn enter_initialization(&mut self) -> Result<(), ImportError> {
         // SAFETY: `instance` is live until drop; the functions take it and plain values.
         unsafe {
             check(
                 "fmi2SetupExperiment",
                 (self.setup)(self.instance, 0, 0.0, 0.0, 0, 0.0),
             )?;
-            check("fmi2EnterInitializationMode", (self.enter)(self.instance))?;
-            check("fmi2ExitInitializationMode", (self.exit)(self.instance))
+            check("fmi2EnterInitializationMode", (self.enter)(self.instance))
         }
+    }
+
+    /// `fmi2ExitInitializationMode`.
+    pub fn exit_initialization(&mut self) -> Result<(), ImportError> {
+        // SAFETY: `instance` is live until drop.
+        check("fmi2ExitInitializationMode", unsafe {
+            (self.exit)(self.instance)
+        })
     }
 
     /// `fmi2SetReal` of one variable.

@@ -5,16 +5,20 @@
 //! references cannot drift apart; the instantiation token (FMI 2 `guid`) hashes the table and the
 //! resource files' text, and the library refuses resources that do not match it. A driveline
 //! with an engine model (the model's `engine`, or `--engine`) is packed with the engine file as
-//! `resources/engine.toml` (or `.json`) into `DrivelineEngine.fmu`.
+//! `resources/engine.toml` (or `.json`) into `DrivelineEngine.fmu`; an engine file alone into
+//! `Engine.fmu`, a vehicle file (`vehicle-model/1`) as `resources/vehicle.toml` into
+//! `Vehicle.fmu`.
 
 pub mod import;
+pub mod system;
 
 use driveline::fmi::variables::{Causality, UNITS, VarType, VariableTable};
 use driveline::fmi::{
     LOG_CATEGORIES, MODEL_IDENTIFIER, RESOURCE_ENGINE_FILES, RESOURCE_MODEL_FILES,
-    instantiation_token, resource_text, slave::DEFAULT_INITIAL_RPM,
+    RESOURCE_VEHICLE_FILE, instantiation_token, resource_text, slave::DEFAULT_INITIAL_RPM,
+    vehicle_unit::START_VELOCITY,
 };
-use driveline::io::EngineFile;
+use driveline::io::{EngineFile, VehicleFile};
 use driveline::model::Model;
 use driveline::transient::SolverOptions;
 use quick_xml::Writer;
@@ -67,6 +71,9 @@ pub enum BuildError {
     /// The engine file is invalid.
     #[error(transparent)]
     Engine(#[from] driveline::engine::EngineError),
+    /// The vehicle file is invalid.
+    #[error(transparent)]
+    Vehicle(#[from] driveline::vehicle::VehicleError),
     /// An engine the FMU cannot carry.
     #[error("{file}: {reason}")]
     Unpackable {
@@ -81,9 +88,17 @@ pub enum BuildError {
     /// Zip writing.
     #[error("writing the archive: {0}")]
     Zip(#[from] zip::result::ZipError),
+    /// A system file is invalid.
+    #[error("{file}: {reason}")]
+    System {
+        /// The system file.
+        file: String,
+        /// What is wrong, naming the field.
+        reason: String,
+    },
 }
 
-fn io(path: &Path) -> impl FnOnce(std::io::Error) -> BuildError + '_ {
+pub(crate) fn io(path: &Path) -> impl FnOnce(std::io::Error) -> BuildError + '_ {
     move |source| BuildError::Io {
         path: path.display().to_string(),
         source,
@@ -311,6 +326,71 @@ impl EngineSource {
 
 /// The model identifier of the engine FMU (the shared library's name inside it).
 pub const ENGINE_IDENTIFIER: &str = "Engine";
+
+/// A vehicle model file (`vehicle-model/1`) as the vehicle FMU (`Vehicle.fmu`) packs it.
+pub struct VehicleSource {
+    /// The vehicle file's table.
+    pub table: toml::Table,
+    /// Its name.
+    pub name: String,
+    /// Which wheels are driven (front left, front right, rear left, rear right).
+    pub driven: [bool; 4],
+    text: String,
+}
+
+impl VehicleSource {
+    /// Reads and validates the vehicle file at `path`.
+    pub fn read(path: &Path) -> Result<VehicleSource, BuildError> {
+        let text = std::fs::read_to_string(path).map_err(io(path))?;
+        let file = path.display().to_string();
+        let table = VehicleFile::table(&text, &file)?;
+        let vehicle = VehicleFile::from_table(table.clone(), &file)?;
+        Ok(VehicleSource {
+            table,
+            name: vehicle.name,
+            driven: std::array::from_fn(|w| vehicle.spec.axle(w).driven),
+            text,
+        })
+    }
+
+    /// The interface the vehicle FMU declares.
+    pub fn interface(&self) -> Interface {
+        let table = VariableTable::vehicle(&self.table, self.driven, START_VELOCITY);
+        let token = instantiation_token(&resource_text(&self.text, None), &table);
+        Interface {
+            identifier: VEHICLE_IDENTIFIER,
+            model_name: self.name.clone(),
+            description: Some(
+                "Longitudinal vehicle on slip tyres: Magic Formula with slip relaxation, load \
+                 transfer, drag, rolling resistance and grade"
+                    .into(),
+            ),
+            table,
+            token,
+            can_interpolate_inputs: true,
+            max_output_derivative_order: 0,
+        }
+    }
+}
+
+/// The model identifier of the vehicle FMU.
+pub const VEHICLE_IDENTIFIER: &str = "Vehicle";
+
+/// Writes `<out>/fmi2/Vehicle.fmu` and `<out>/fmi3/Vehicle.fmu` for `vehicle` with the shared
+/// library `lib`; returns the two archive paths.
+pub fn package_vehicle(
+    vehicle: &VehicleSource,
+    lib: &Path,
+    out: &Path,
+) -> Result<Vec<PathBuf>, BuildError> {
+    write_archives(
+        VEHICLE_IDENTIFIER,
+        &vehicle.interface(),
+        &[(RESOURCE_VEHICLE_FILE.to_string(), vehicle.text.as_str())],
+        lib,
+        out,
+    )
+}
 
 /// Start value of the engine FMU's `speed`, rad/s (1000 rpm, the driveline's `initial_rpm`).
 const ENGINE_START_SPEED: f64 = DEFAULT_INITIAL_RPM * std::f64::consts::PI / 30.0;
@@ -760,6 +840,11 @@ pub fn is_engine_file(path: &Path) -> bool {
     })
 }
 
+/// Whether a file is a vehicle model file (`vehicle-model/1`).
+pub fn is_vehicle_file(path: &Path) -> bool {
+    std::fs::read_to_string(path).is_ok_and(|t| t.contains("format = \"vehicle-model/1\""))
+}
+
 /// The model and engine files of a directory (its `*.toml` files that are `driveline-model/1`
 /// or `engine-model/1`), sorted: those whose descriptions are checked in.
 pub fn described_files(dir: &Path) -> std::io::Result<Vec<PathBuf>> {
@@ -768,6 +853,7 @@ pub fn described_files(dir: &Path) -> std::io::Result<Vec<PathBuf>> {
         let path = entry?.path();
         if path.extension().is_some_and(|e| e == "toml")
             && (is_engine_file(&path)
+                || is_vehicle_file(&path)
                 || std::fs::read_to_string(&path)
                     .is_ok_and(|t| t.contains("format = \"driveline-model/1\"")))
         {
@@ -778,15 +864,47 @@ pub fn described_files(dir: &Path) -> std::io::Result<Vec<PathBuf>> {
     Ok(files)
 }
 
+/// The interface of the FMU a model, engine or vehicle file is packed into (a driveline
+/// model without an engine inside).
+pub fn interface_of(path: &Path) -> Result<Interface, BuildError> {
+    Ok(if is_engine_file(path) {
+        EngineSource::read(path)?.interface()
+    } else if is_vehicle_file(path) {
+        VehicleSource::read(path)?.interface()
+    } else {
+        Source::read(path, None)?.interface()
+    })
+}
+
+/// Packs a driveline (with the engine it names inside), engine or vehicle file into its FMUs
+/// (FMI 2 and 3) in `<out>/fmi2/`, `<out>/fmi3/`; returns the model identifier and the archives.
+pub fn package_file(
+    path: &Path,
+    lib: &Path,
+    out: &Path,
+) -> Result<(&'static str, Vec<PathBuf>), BuildError> {
+    Ok(if is_engine_file(path) {
+        (
+            ENGINE_IDENTIFIER,
+            package_engine(&EngineSource::read(path)?, lib, out)?,
+        )
+    } else if is_vehicle_file(path) {
+        (
+            VEHICLE_IDENTIFIER,
+            package_vehicle(&VehicleSource::read(path)?, lib, out)?,
+        )
+    } else {
+        (
+            MODEL_IDENTIFIER,
+            package(&Source::read(path, None)?, lib, out)?,
+        )
+    })
+}
+
 /// The checked-in form (no generation date) of a model or engine file's description.
 pub fn checked_in_description(
     model_path: &Path,
     version: FmiVersion,
 ) -> Result<String, BuildError> {
-    let interface = if is_engine_file(model_path) {
-        EngineSource::read(model_path)?.interface()
-    } else {
-        Source::read(model_path, None)?.interface()
-    };
-    Ok(model_description(&interface, version, None))
+    Ok(model_description(&interface_of(model_path)?, version, None))
 }

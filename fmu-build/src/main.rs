@@ -4,7 +4,8 @@
 //! `target/fmu/fmi2/` and `target/fmu/fmi3/`: `Driveline.fmu` of MODEL (default
 //! `examples/compact_fwd_car.toml`), `Engine.fmu` of the engine (`--engine FILE`, else the
 //! model's `engine`, else `examples/engine_inline_four.toml`), and `DrivelineEngine.fmu`, the
-//! driveline with that engine inside (a model that names its engine is packed only so).
+//! driveline with that engine inside (a model that names its engine is packed only so), and
+//! `Vehicle.fmu` of the vehicle (`--vehicle FILE`, else `examples/compact_fwd_car_vehicle.toml`).
 //! `--lib PATH` packages an existing library instead of building; `--tip-in` then runs the
 //! car's tip-in under the engine twice through the FMI 2 FMUs, Engine.fmu coupled to
 //! Driveline.fmu and DrivelineEngine.fmu, and prints both surging frequencies;
@@ -15,9 +16,10 @@
 mod tip_in;
 
 use clap::Parser;
+use fmu_build::system::{System, write_csv};
 use fmu_build::{
-    EngineSource, FmiVersion, Source, build_cdylib, checked_in_description, checked_in_path,
-    described_files, package, package_engine,
+    EngineSource, FmiVersion, Source, VehicleSource, build_cdylib, checked_in_description,
+    checked_in_path, described_files, package, package_engine, package_vehicle,
 };
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
@@ -32,6 +34,9 @@ struct Args {
     /// else examples/engine_inline_four.toml].
     #[arg(long, value_name = "FILE")]
     engine: Option<PathBuf>,
+    /// The vehicle file of Vehicle.fmu [default: examples/compact_fwd_car_vehicle.toml].
+    #[arg(long, value_name = "FILE")]
+    vehicle: Option<PathBuf>,
     /// Package this shared library instead of building it.
     #[arg(long, value_name = "PATH")]
     lib: Option<PathBuf>,
@@ -39,9 +44,20 @@ struct Args {
     /// to Driveline.fmu and DrivelineEngine.fmu, and print both surging frequencies.
     #[arg(long)]
     tip_in: bool,
+    /// Run the system of FMUs this file describes (driveline-system/1) from Rust, FMI 2:
+    /// packs its units' FMUs into target/fmu/system/<name>/, writes the recorded outputs as
+    /// CSV (--output, default target/fmu/system/<name>.csv) and prints their last values.
+    #[arg(long, value_name = "FILE", conflicts_with_all = ["model", "engine", "vehicle", "tip_in"])]
+    system: Option<PathBuf>,
+    /// With --system: the CSV of the recorded outputs.
+    #[arg(long, value_name = "CSV", requires = "system")]
+    output: Option<PathBuf>,
+    /// With --system: draw the system file's plots (SVG).
+    #[arg(long, value_name = "SVG", requires = "system")]
+    plot: Option<PathBuf>,
     /// Only regenerate the checked-in modelDescription.xml of every model and engine file of
     /// examples/.
-    #[arg(long, conflicts_with_all = ["model", "engine", "lib", "tip_in"])]
+    #[arg(long, conflicts_with_all = ["model", "engine", "vehicle", "lib", "tip_in"])]
     write_descriptions: bool,
 }
 
@@ -68,13 +84,20 @@ fn run(args: Args) -> Result<(), Box<dyn std::error::Error>> {
     if args.write_descriptions {
         return write_descriptions(&workspace);
     }
+    if let Some(file) = &args.system {
+        return run_system(&workspace, file, &args);
+    }
     let Args {
         model,
         engine,
+        vehicle,
         lib,
         tip_in: demo,
         ..
     } = args;
+    let vehicle =
+        vehicle.unwrap_or_else(|| workspace.join("examples/compact_fwd_car_vehicle.toml"));
+    let vehicle_source = VehicleSource::read(&vehicle)?;
     let model = model.unwrap_or_else(|| workspace.join("examples/compact_fwd_car.toml"));
     let source = Source::read(&model, None)?;
     if demo && source.engine.is_some() {
@@ -97,7 +120,8 @@ fn run(args: Args) -> Result<(), Box<dyn std::error::Error>> {
     let engine_source = EngineSource::read(&engine)?;
     let fmus = package(&source, &lib, &out)?;
     let engines = package_engine(&engine_source, &lib, &out)?;
-    let mut written = [fmus.clone(), engines.clone()].concat();
+    let vehicles = package_vehicle(&vehicle_source, &lib, &out)?;
+    let mut written = [fmus.clone(), engines.clone(), vehicles].concat();
     let inside = if source.engine.is_none() {
         let inside = Source::read(&model, Some(&engine))?;
         let archives = package(&inside, &lib, &out)?;
@@ -123,6 +147,52 @@ fn run(args: Args) -> Result<(), Box<dyn std::error::Error>> {
             ],
             &workspace.join("target/fmu/run/fmi2"),
         )?;
+    }
+    Ok(())
+}
+
+/// `--system FILE`: packs the units, runs the system from Rust and writes its outputs.
+fn run_system(
+    workspace: &Path,
+    file: &Path,
+    args: &Args,
+) -> Result<(), Box<dyn std::error::Error>> {
+    let system = System::read(file)?;
+    let lib = match &args.lib {
+        Some(l) => l.clone(),
+        None => build_cdylib(workspace)?,
+    };
+    let name = &system.file.name;
+    let out = workspace.join("target/fmu/system").join(name);
+    let archives = system.package(&lib, &out)?;
+    let started = std::time::Instant::now();
+    let rows = system.run(
+        &archives,
+        &workspace.join("target/fmu/run/system").join(name),
+    )?;
+    let elapsed = started.elapsed().as_secs_f64();
+    let csv = args
+        .output
+        .clone()
+        .unwrap_or_else(|| workspace.join(format!("target/fmu/system/{name}.csv")));
+    let columns = system.columns();
+    write_csv(&csv, &columns, &rows)?;
+    let steps = (system.file.duration / system.file.step).round();
+    println!(
+        "system '{name}': {} units, {} s in {steps} communication steps of {} s (FMI 2, from \
+         Rust, Jacobi with held inputs) in {elapsed:.2} s",
+        archives.len(),
+        system.file.duration,
+        system.file.step
+    );
+    let last = rows.last().expect("the initial row at least");
+    for (c, x) in columns.iter().zip(last).skip(1) {
+        println!("  {c} at {} s: {x:.6}", last[0]);
+    }
+    println!("wrote {}", csv.display());
+    if let Some(svg) = &args.plot {
+        system.plot(&rows, svg)?;
+        println!("wrote {}", svg.display());
     }
     Ok(())
 }

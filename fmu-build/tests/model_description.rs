@@ -2,8 +2,7 @@
 //! the shared library answers to.
 
 use fmu_build::{
-    EngineSource, FmiVersion, Source, checked_in_description, checked_in_path, described_files,
-    is_engine_file,
+    FmiVersion, checked_in_description, checked_in_path, described_files, interface_of,
 };
 use std::path::{Path, PathBuf};
 
@@ -37,16 +36,11 @@ fn checked_in_descriptions_match_regeneration() {
 }
 
 /// Every variable of the table appears in the XML with its value reference, in order, and
-/// nothing else does (the driveline models' and the engine files').
+/// nothing else does (the driveline models', the engine files' and the vehicle files').
 #[test]
 fn xml_value_references_agree_with_the_table() {
     for model_path in examples() {
-        let interface = if is_engine_file(&model_path) {
-            EngineSource::read(&model_path).unwrap().interface()
-        } else {
-            Source::read(&model_path, None).unwrap().interface()
-        };
-        let table = interface.table;
+        let table = interface_of(&model_path).unwrap().table;
         for v in [FmiVersion::Fmi2, FmiVersion::Fmi3] {
             let xml = checked_in_description(&model_path, v).unwrap();
             let mut reader = quick_xml::Reader::from_str(&xml);

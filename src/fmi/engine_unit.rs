@@ -10,7 +10,7 @@ use super::unit::{
     SlaveError, SlaveState, Status, Unit, check_settable, checked_start_time, checked_stop_time,
     split_step, variable,
 };
-use super::variables::{Binding, Causality, Param, VarType, VariableTable, leaf};
+use super::variables::{Binding, Causality, VarType, VariableTable, edited_file};
 use crate::engine::{Engine, OperatingPoint};
 use crate::io::EngineFile;
 use crate::snapshot::{Kind, Writer};
@@ -90,24 +90,10 @@ impl EngineUnit {
         if !self.dirty {
             return Ok(());
         }
-        let mut value = toml::Value::Table(self.file_table.clone());
-        let mut changed = Vec::new();
-        for (v, &x) in self.table.variables.iter().zip(&self.values) {
-            if let Binding::Param(Param::EngineField(path)) = &v.binding {
-                if v.start != Some(x) {
-                    changed.push(format!("{} = {x}", v.name));
-                }
-                if let Some(slot) = leaf(&mut value, path) {
-                    *slot = toml::Value::Float(x);
-                }
-            }
-        }
-        let toml::Value::Table(table) = value else {
-            unreachable!("a table stays a table")
-        };
+        let (table, changed) = edited_file(&self.file_table, &self.table, &self.values);
         let spec = EngineFile::from_table(table, &self.file, None).map_err(|source| {
             SlaveError::InvalidEngine {
-                changed: changed.join(", "),
+                changed,
                 source: Box::new(source),
             }
         })?;

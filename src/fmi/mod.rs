@@ -18,9 +18,10 @@ pub mod headers;
 pub mod slave;
 pub mod unit;
 pub mod variables;
+pub mod vehicle_unit;
 
 use crate::engine::Engine;
-use crate::io::EngineFile;
+use crate::io::{EngineFile, VehicleFile};
 use crate::model::Model;
 use crate::snapshot::fnv1a64;
 use engine_unit::EngineUnit;
@@ -29,6 +30,7 @@ use std::ffi::{CString, c_char, c_void};
 use std::path::{Path, PathBuf};
 use unit::{SlaveError, SlaveState, Status, Unit};
 use variables::VariableTable;
+use vehicle_unit::VehicleUnit;
 
 /// The model identifier: the name of the shared library and of the FMI archive.
 pub const MODEL_IDENTIFIER: &str = "Driveline";
@@ -52,6 +54,10 @@ pub const RESOURCE_MODEL_FILES: [&str; 2] = ["model.toml", "model.json"];
 /// File names of the engine model (`engine-model/1`) inside `resources/`, tried in order: an
 /// FMU whose resources hold one carries the engine inside (the `throttle` input).
 pub const RESOURCE_ENGINE_FILES: [&str; 2] = ["engine.toml", "engine.json"];
+
+/// File name of the vehicle model (`vehicle-model/1`) inside `resources/`: an FMU whose
+/// resources hold it is the vehicle FMU.
+pub const RESOURCE_VEHICLE_FILE: &str = "vehicle.toml";
 
 /// The text the instantiation token hashes beside the variable table: the model file's, and
 /// the engine file's when the FMU carries one.
@@ -102,6 +108,15 @@ pub enum Resources {
         /// [`resource_text`] of the file.
         text: String,
     },
+    /// A vehicle model (`vehicle.toml`): the vehicle FMU.
+    Vehicle {
+        /// The vehicle file's table.
+        table: toml::Table,
+        /// Its name for messages.
+        file: String,
+        /// [`resource_text`] of the file.
+        text: String,
+    },
 }
 
 /// The first of `names` that is a file in `dir`, with its text.
@@ -123,6 +138,18 @@ fn resource_file(
 /// Loads the model, and the engine model when there is one, from an unpacked FMU's resources
 /// folder.
 pub fn load_resources(dir: &Path) -> Result<Resources, String> {
+    let vehicle = dir.join(RESOURCE_VEHICLE_FILE);
+    if vehicle.is_file() {
+        let text = std::fs::read_to_string(&vehicle)
+            .map_err(|e| format!("cannot read {}: {e}", vehicle.display()))?;
+        let file = format!("resources/{RESOURCE_VEHICLE_FILE}");
+        let table = VehicleFile::table(&text, &file).map_err(|e| e.to_string())?;
+        return Ok(Resources::Vehicle {
+            table,
+            file,
+            text: resource_text(&text, None),
+        });
+    }
     let engine_file = resource_file(dir, RESOURCE_ENGINE_FILES)?;
     let Some((name, model_text)) = resource_file(dir, RESOURCE_MODEL_FILES)? else {
         let Some((name, text)) = engine_file else {
@@ -788,7 +815,7 @@ pub(crate) unsafe fn c_str<'a>(ptr: *const c_char) -> Option<&'a str> {
     unsafe { std::ffi::CStr::from_ptr(ptr) }.to_str().ok()
 }
 
-/// Builds the unit of a resources folder (a driveline, or an engine alone) and checks the
+/// Builds the unit of a resources folder (a driveline, an engine or a vehicle) and checks the
 /// token; the error names the cause.
 pub(crate) fn instantiate_slave(
     resources: &Path,
@@ -805,6 +832,10 @@ pub(crate) fn instantiate_slave(
         ),
         Resources::Engine { table, file, text } => (
             Box::new(EngineUnit::new(table, &file).map_err(|e| e.to_string())?),
+            text,
+        ),
+        Resources::Vehicle { table, file, text } => (
+            Box::new(VehicleUnit::new(table, &file).map_err(|e| e.to_string())?),
             text,
         ),
     };

@@ -84,6 +84,14 @@ pub enum SlaveError {
         /// Validation error naming section and field.
         source: Box<crate::engine::EngineError>,
     },
+    /// The vehicle model with the start values is invalid.
+    #[error("invalid parameter values (changed from the vehicle file: {changed}): {source}")]
+    InvalidVehicle {
+        /// The parameters whose values differ from the vehicle file.
+        changed: String,
+        /// Validation error naming the field.
+        source: Box<crate::vehicle::VehicleError>,
+    },
     /// The transient simulator refused the model or failed.
     #[error("transient engine: {0}")]
     Engine(Box<TransientError>),

@@ -96,8 +96,11 @@ pub enum Param {
     InitialRpm,
     /// `initial_angle`: angle of the input node (the crank) at the start, rad.
     InitialAngle,
-    /// A numeric field of the engine file of an engine FMU (`geometry.bore`), by its path.
-    EngineField(Vec<PathPart>),
+    /// A numeric field of the file of an engine FMU (`geometry.bore`) or a vehicle FMU
+    /// (`front.tyre.radius`), by its path.
+    FileField(Vec<PathPart>),
+    /// `initial_velocity`: the vehicle FMU's speed at the start, m/s.
+    InitialVelocity,
 }
 
 /// One segment of a field path inside an element table.
@@ -142,6 +145,21 @@ pub enum Binding {
     ReciprocatingInertia,
     /// Torque (force for translational elements) of an element.
     Torque(usize),
+    /// Vehicle FMU: the speed of wheel `w` (0-3: front left, front right, rear left, rear
+    /// right), rad/s: an input of a driven wheel, an output of an undriven one.
+    WheelSpeed(usize),
+    /// Vehicle FMU input: the road's grade, rad.
+    Grade,
+    /// Vehicle FMU outputs of wheel `w`: the tyre's torque on the wheel `-Fx R` (N·m), its
+    /// longitudinal force `Fx` and normal load `Fz` (N), its slip.
+    WheelTorque(usize),
+    TyreForce(usize),
+    TyreLoad(usize),
+    Slip(usize),
+    /// Vehicle FMU outputs: the body's velocity (m/s), position (m), acceleration (m/s²).
+    VehicleVelocity,
+    VehiclePosition,
+    VehicleAcceleration,
     /// A parameter.
     Param(Param),
 }
@@ -307,12 +325,27 @@ pub const UNITS: &[UnitDef] = &[
         display: None,
     },
     UnitDef {
+        name: "m2",
+        base: [0, 2, 0, 0],
+        factor: 1.0,
+        display: None,
+    },
+    UnitDef {
+        name: "m/s2",
+        base: [0, 1, -2, 0],
+        factor: 1.0,
+        display: None,
+    },
+    UnitDef {
         name: "J",
         base: [1, 2, -2, 0],
         factor: 1.0,
         display: None,
     },
 ];
+
+/// The names of a vehicle FMU's four wheels, in [`crate::vehicle::WHEELS`] order.
+pub const WHEEL_NAMES: [&str; 4] = ["front_left", "front_right", "rear_left", "rear_right"];
 
 /// The variables of one model, in value-reference order.
 #[derive(Debug, Clone, PartialEq)]
@@ -351,6 +384,22 @@ fn engine_field_unit(name: &str) -> &'static str {
         n if n.starts_with("gas.") && n.contains("pressure") => "Pa",
         "combustion.heat_per_cycle_full" => "J",
         "friction.a" => "Pa",
+        _ => "",
+    }
+}
+
+/// Unit of a vehicle file field, by its structured name.
+fn vehicle_field_unit(name: &str) -> &'static str {
+    let field = name.rsplit('.').next().unwrap_or(name);
+    match field {
+        "mass" => "kg",
+        "wheelbase" | "cg_to_front" | "cg_height" | "radius" | "relaxation_length" => "m",
+        "drag_area" => "m2",
+        "air_density" => "kg/m3",
+        "gravity" => "m/s2",
+        "low_speed" => "m/s",
+        "low_speed_damping" => "s/m",
+        "wheel_inertia" => "kg.m2",
         _ => "",
     }
 }
@@ -408,6 +457,96 @@ pub(super) fn leaf<'a>(
         PathPart::Key(k) => v.as_table_mut()?.get_mut(k),
         PathPart::Index(i) => v.as_array_mut()?.get_mut(*i),
     })
+}
+
+/// A table of Real variables being built, value references in order (the engine's and the
+/// vehicle's FMUs: parameters fixed, the rest continuous).
+#[derive(Default)]
+struct RealTable {
+    vars: Vec<Variable>,
+}
+
+impl RealTable {
+    #[allow(clippy::too_many_arguments)]
+    fn push(
+        &mut self,
+        name: String,
+        causality: Causality,
+        unit: &'static str,
+        start: Option<f64>,
+        description: String,
+        binding: Binding,
+        depends_on: Vec<u32>,
+    ) {
+        let value_reference = self.vars.len() as u32;
+        self.vars.push(Variable {
+            name,
+            value_reference,
+            causality,
+            variability: match causality {
+                Causality::Parameter | Causality::CalculatedParameter => Variability::Fixed,
+                _ => Variability::Continuous,
+            },
+            var_type: VarType::Real,
+            unit,
+            start,
+            description,
+            binding,
+            depends_on,
+        });
+    }
+
+    /// Every float field of a file (`what`: engine, vehicle) as a parameter, by its path.
+    fn file_fields(&mut self, file: &toml::Table, unit_of: fn(&str) -> &'static str, what: &str) {
+        let value = toml::Value::Table(file.clone());
+        let mut paths = Vec::new();
+        numeric_leaves(&value, &mut Vec::new(), &mut paths);
+        for path in paths {
+            let mut v = value.clone();
+            let start = leaf(&mut v, &path).and_then(|x| x.as_float());
+            let name = path_name(&path);
+            self.push(
+                name.clone(),
+                Causality::Parameter,
+                unit_of(&name),
+                start,
+                format!("Field '{name}' of the {what} file"),
+                Binding::Param(Param::FileField(path)),
+                vec![],
+            );
+        }
+    }
+
+    fn finish(self) -> VariableTable {
+        VariableTable {
+            variables: self.vars,
+        }
+    }
+}
+
+/// The file with the values of its [`Param::FileField`] parameters in `values` (of `table`),
+/// and the list `name = value` of those that differ from their start, for messages.
+pub(super) fn edited_file(
+    file: &toml::Table,
+    table: &VariableTable,
+    values: &[f64],
+) -> (toml::Table, String) {
+    let mut value = toml::Value::Table(file.clone());
+    let mut changed = Vec::new();
+    for (v, &x) in table.variables.iter().zip(values) {
+        if let Binding::Param(Param::FileField(path)) = &v.binding {
+            if v.start != Some(x) {
+                changed.push(format!("{} = {x}", v.name));
+            }
+            if let Some(slot) = leaf(&mut value, path) {
+                *slot = toml::Value::Float(x);
+            }
+        }
+    }
+    let toml::Value::Table(table) = value else {
+        unreachable!("a table stays a table")
+    };
+    (table, changed.join(", "))
 }
 
 impl VariableTable {
@@ -717,33 +856,9 @@ impl VariableTable {
     /// parameter (integers, the cylinder count and firing order, fix the layout and are not
     /// parameters).
     pub fn engine(file: &toml::Table, cylinders: usize, start_speed: f64) -> VariableTable {
-        let mut vars: Vec<Variable> = Vec::new();
-        let mut push = |name: String,
-                        causality: Causality,
-                        unit: &'static str,
-                        start: Option<f64>,
-                        description: String,
-                        binding: Binding,
-                        depends_on: Vec<u32>| {
-            let value_reference = vars.len() as u32;
-            vars.push(Variable {
-                name,
-                value_reference,
-                causality,
-                variability: match causality {
-                    Causality::Parameter | Causality::CalculatedParameter => Variability::Fixed,
-                    _ => Variability::Continuous,
-                },
-                var_type: VarType::Real,
-                unit,
-                start,
-                description,
-                binding,
-                depends_on,
-            });
-        };
+        let mut t = RealTable::default();
         use Causality as C;
-        push(
+        t.push(
             "time".into(),
             C::Independent,
             "s",
@@ -753,7 +868,7 @@ impl VariableTable {
             vec![],
         );
         let (speed, angle, throttle) = (1, 2, 3);
-        push(
+        t.push(
             "speed".into(),
             C::Input,
             "rad/s",
@@ -762,7 +877,7 @@ impl VariableTable {
             Binding::CrankSpeed,
             vec![],
         );
-        push(
+        t.push(
             "crank_angle".into(),
             C::Input,
             "rad",
@@ -771,7 +886,7 @@ impl VariableTable {
             Binding::CrankAngle,
             vec![],
         );
-        push(
+        t.push(
             "throttle".into(),
             C::Input,
             "",
@@ -780,7 +895,7 @@ impl VariableTable {
             Binding::Throttle,
             vec![],
         );
-        push(
+        t.push(
             "torque".into(),
             C::Output,
             "N.m",
@@ -789,7 +904,7 @@ impl VariableTable {
             Binding::CrankTorque,
             vec![speed, angle, throttle],
         );
-        push(
+        t.push(
             "mean_torque".into(),
             C::Output,
             "N.m",
@@ -798,7 +913,7 @@ impl VariableTable {
             Binding::MeanTorque,
             vec![speed, throttle],
         );
-        push(
+        t.push(
             "reciprocating_inertia".into(),
             C::CalculatedParameter,
             "kg.m2",
@@ -810,7 +925,7 @@ impl VariableTable {
             vec![],
         );
         for c in 0..cylinders {
-            push(
+            t.push(
                 format!("cylinder[{}].pressure", c + 1),
                 C::Output,
                 "Pa",
@@ -820,24 +935,141 @@ impl VariableTable {
                 vec![angle, throttle],
             );
         }
-        let value = toml::Value::Table(file.clone());
-        let mut paths = Vec::new();
-        numeric_leaves(&value, &mut Vec::new(), &mut paths);
-        for path in paths {
-            let mut v = value.clone();
-            let start = leaf(&mut v, &path).and_then(|x| x.as_float());
-            let name = path_name(&path);
-            push(
-                name.clone(),
-                C::Parameter,
-                engine_field_unit(&name),
-                start,
-                format!("Field '{name}' of the engine file"),
-                Binding::Param(Param::EngineField(path)),
+        t.file_fields(file, engine_field_unit, "engine");
+        t.finish()
+    }
+
+    /// The table of a vehicle FMU (`file`: the vehicle file's table, `driven`: which of the
+    /// four wheels are driven): inputs the driven wheels' `<wheel>.speed` and `grade`;
+    /// outputs per wheel `<wheel>.torque` (`-Fx R`, for the driveline's port), `.fx`, `.fz`,
+    /// `.slip` (and `.speed` of an undriven wheel), and `vehicle.velocity`, `.position`,
+    /// `.acceleration`; every float field of the file and `initial_velocity` parameters. The
+    /// forces depend directly on the driven wheels' speeds (the low-speed damping and the load
+    /// transfer take them) and on the grade.
+    pub fn vehicle(file: &toml::Table, driven: [bool; 4], initial_velocity: f64) -> VariableTable {
+        let mut t = RealTable::default();
+        use Causality as C;
+        t.push(
+            "time".into(),
+            C::Independent,
+            "s",
+            None,
+            "Simulation time".into(),
+            Binding::Time,
+            vec![],
+        );
+        let mut inputs = Vec::new();
+        for (w, wheel) in WHEEL_NAMES.iter().enumerate().filter(|(w, _)| driven[*w]) {
+            inputs.push((inputs.len() + 1) as u32);
+            t.push(
+                format!("{wheel}.speed"),
+                C::Input,
+                "rad/s",
+                Some(0.0),
+                format!("Speed of the driven wheel {wheel} (the driveline's)"),
+                Binding::WheelSpeed(w),
                 vec![],
             );
         }
-        VariableTable { variables: vars }
+        inputs.push((inputs.len() + 1) as u32);
+        t.push(
+            "grade".into(),
+            C::Input,
+            "rad",
+            Some(0.0),
+            "Road grade, positive uphill".into(),
+            Binding::Grade,
+            vec![],
+        );
+        for (w, wheel) in WHEEL_NAMES.iter().enumerate() {
+            t.push(
+                format!("{wheel}.torque"),
+                C::Output,
+                "N.m",
+                None,
+                format!("Torque of the tyre on wheel {wheel}, -Fx R (the driveline port's load)"),
+                Binding::WheelTorque(w),
+                inputs.clone(),
+            );
+            t.push(
+                format!("{wheel}.fx"),
+                C::Output,
+                "N",
+                None,
+                format!("Longitudinal force of the road on tyre {wheel}, forward positive"),
+                Binding::TyreForce(w),
+                inputs.clone(),
+            );
+            t.push(
+                format!("{wheel}.fz"),
+                C::Output,
+                "N",
+                None,
+                format!("Normal load of tyre {wheel}"),
+                Binding::TyreLoad(w),
+                inputs.clone(),
+            );
+            t.push(
+                format!("{wheel}.slip"),
+                C::Output,
+                "",
+                None,
+                format!("Longitudinal slip of tyre {wheel} (the relaxed slip)"),
+                Binding::Slip(w),
+                vec![],
+            );
+            if !driven[w] {
+                t.push(
+                    format!("{wheel}.speed"),
+                    C::Output,
+                    "rad/s",
+                    None,
+                    format!("Speed of the undriven wheel {wheel}"),
+                    Binding::WheelSpeed(w),
+                    vec![],
+                );
+            }
+        }
+        t.push(
+            "vehicle.velocity".into(),
+            C::Output,
+            "m/s",
+            None,
+            "Velocity of the vehicle".into(),
+            Binding::VehicleVelocity,
+            vec![],
+        );
+        t.push(
+            "vehicle.position".into(),
+            C::Output,
+            "m",
+            None,
+            "Distance travelled since the start".into(),
+            Binding::VehiclePosition,
+            vec![],
+        );
+        t.push(
+            "vehicle.acceleration".into(),
+            C::Output,
+            "m/s2",
+            None,
+            "Acceleration of the vehicle".into(),
+            Binding::VehicleAcceleration,
+            inputs.clone(),
+        );
+        t.push(
+            "initial_velocity".into(),
+            C::Parameter,
+            "m/s",
+            Some(initial_velocity),
+            "Velocity at the start, every wheel rolling without slip (give the driveline's \
+             initial wheel speed times the tyre radius)"
+                .into(),
+            Binding::Param(Param::InitialVelocity),
+            vec![],
+        );
+        t.file_fields(file, vehicle_field_unit, "vehicle");
+        t.finish()
     }
 
     /// The variable with this value reference.
@@ -903,7 +1135,8 @@ pub fn apply_parameters(model: &Model, values: &[(&Param, f64)]) -> Result<Model
             | Param::Step
             | Param::InitialRpm
             | Param::InitialAngle
-            | Param::EngineField(_) => {}
+            | Param::InitialVelocity
+            | Param::FileField(_) => {}
         }
     }
     for (e, value) in touched.into_iter().enumerate() {

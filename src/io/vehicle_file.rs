@@ -88,6 +88,29 @@ impl VehicleFile {
             file: file.to_string(),
             message: toml_syntax_message(text, &e),
         })?;
+        VehicleFile::validate(raw, file)
+    }
+
+    /// The TOML table of a vehicle file (for the FMU's parameters, which edit its fields).
+    pub fn table(text: &str, file: &str) -> Result<toml::Table, VehicleError> {
+        toml::from_str(text).map_err(|e| VehicleError::Syntax {
+            file: file.to_string(),
+            message: toml_syntax_message(text, &e),
+        })
+    }
+
+    /// Validates a vehicle file's table (as [`VehicleFile::table`] read it, fields edited).
+    pub fn from_table(table: toml::Table, file: &str) -> Result<VehicleFile, VehicleError> {
+        let raw: Raw = toml::Value::Table(table)
+            .try_into()
+            .map_err(|e: toml::de::Error| VehicleError::Syntax {
+                file: file.to_string(),
+                message: e.message().trim().to_string(),
+            })?;
+        VehicleFile::validate(raw, file)
+    }
+
+    fn validate(raw: Raw, file: &str) -> Result<VehicleFile, VehicleError> {
         if raw.format != FORMAT {
             return Err(VehicleError::Format {
                 file: file.to_string(),

@@ -280,6 +280,24 @@ impl Vehicle {
         self.time
     }
 
+    /// Puts the vehicle in `state` at `time` (a saved state's).
+    pub fn set_state(&mut self, state: VehicleState, time: f64) {
+        self.state = state;
+        self.time = time;
+    }
+
+    /// The current state with the driven wheels at `driven` (rad/s; undriven entries
+    /// ignored): the state the forces are taken at between steps.
+    pub fn state_at(&self, driven: [f64; WHEELS]) -> VehicleState {
+        let mut at = self.state;
+        for (w, (speed, &given)) in at.wheel_speed.iter_mut().zip(&driven).enumerate() {
+            if self.axle(w).driven {
+                *speed = given;
+            }
+        }
+        at
+    }
+
     fn axle(&self, wheel: usize) -> &Axle {
         self.spec.axle(wheel)
     }

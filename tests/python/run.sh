@@ -14,7 +14,11 @@ export PATH="$venv/bin:$PATH"
 # the libraries the driveline crate uses, so a plain `cargo build` would compile it again
 # (after tests/run-all.sh's `cargo test` with the same arguments this is up to date). fmu-build
 # then builds the FMU library for glibc 2.17 (its own target, the crate without the tests'
-# features), and writes Driveline.fmu, Engine.fmu and DrivelineEngine.fmu.
-(cd "$root" && cargo test --release --workspace --features fmu-build/standard-headers --no-run && "$root/target/release/fmu-build")
+# features), and writes Driveline.fmu, Engine.fmu, Vehicle.fmu and DrivelineEngine.fmu; then
+# the systems the three-FMU tests run: their FMUs packed and the Rust master's run of each.
+(cd "$root" && cargo test --release --workspace --features fmu-build/standard-headers --no-run \
+    && "$root/target/release/fmu-build" \
+    && "$root/target/release/fmu-build" --system examples/vehicle_tip_in.toml \
+    && "$root/target/release/fmu-build" --system tests/python/data/small_vehicle.toml)
 cd "$here"
 exec "$venv/bin/python" -m pytest -q "$@"
