@@ -1,23 +1,13 @@
 //! The FMI 2 FMU packaged by the fmu-build library, unpacked, loaded with libloading and stepped
 //! through the C ABI, against the native Simulator: bit-exact.
 
+mod common;
+
+use common::cdylib;
 use driveline::model::Model;
 use driveline::transient::{Simulator, SolverOptions};
 use fmu_build::import::{Fmu2, guid};
-use std::path::{Path, PathBuf};
-
-/// The cdylib cargo built next to this test binary (the lib's crate types include cdylib).
-fn cdylib() -> PathBuf {
-    let exe = std::env::current_exe().unwrap();
-    let deps = exe.parent().unwrap();
-    [
-        deps.join("libdriveline.so"),
-        deps.parent().unwrap().join("libdriveline.so"),
-    ]
-    .into_iter()
-    .find(|p| p.exists())
-    .expect("cargo builds libdriveline.so (crate-type cdylib) for the tests")
-}
+use std::path::Path;
 
 fn unpack(fmu: &Path, dir: &Path) {
     let mut zip = zip::ZipArchive::new(std::fs::File::open(fmu).unwrap()).unwrap();

@@ -365,3 +365,29 @@ def test_the_coupling_converges_to_the_independent_integration_at_its_order():
         change = abs(exact[i][1] - exact[i][0])
         print(f"{c}: error at 1e-4 s {errors[1e-4][c] / change:.2e} of its change {change:.3f}")
         assert errors[1e-4][c] < 5e-3 * change, (c, errors[1e-4][c], change)
+
+
+@pytest.mark.parametrize("version", ["fmi2", "fmi3"])
+def test_the_systems_fmus_validate(version):
+    """The driveline at its hubs (its port inputs and outputs), the engine and the vehicle, as
+    the system packed them: fmpy's validation and fmu-manipulation-toolbox's checker find no
+    problem, and the port variables are declared as the model's ports say."""
+    from fmpy import read_model_description
+    from fmpy.validation import validate_fmu
+    system = read_system(TIP_IN)
+    for unit in system["unit"]:
+        path = unit_fmu(system, unit, version)
+        assert validate_fmu(path) == [], (unit["name"], version)
+        run = subprocess.run([tool("fmutool"), "-input", path, "-check"], capture_output=True,
+                             text=True, timeout=120)
+        text = run.stdout + run.stderr
+        assert run.returncode == 0 and "ERROR" not in text, text
+    md = read_model_description(unit_fmu(system, system["unit"][1], version))
+    names = {v.name: v for v in md.modelVariables}
+    for wheel in ("wheel_left", "wheel_right"):
+        assert names[f"{wheel}.load_torque"].causality == "input"
+        assert names[f"{wheel}.load_torque"].unit == "N.m"
+        assert names[f"{wheel}.speed"].causality == "output"
+        assert names[f"{wheel}.angle"].causality == "output"
+    outputs = md.outputs
+    assert all(not u.dependencies for u in outputs), "no output depends on an input"
