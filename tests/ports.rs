@@ -418,3 +418,55 @@ fn the_ports_work_closes_the_energy_balance() {
         );
     }
 }
+
+/// A scenario drives the ports from its tables (inline and from a CSV file): the run's CSV
+/// ends with a load column per port, each row the table's value at its time, and the wheel
+/// the tyre holds back turns slower than the free one.
+#[test]
+fn a_scenario_runs_with_its_port_tables() {
+    let dir = std::env::temp_dir().join(format!("driveline-ports-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    std::fs::write(dir.join("right.csv"), "time,load\n0,-20\n0.05,-60\n").unwrap();
+    let model_path = example("compact_fwd_car_at_hubs.toml");
+    let text = format!(
+        "format = \"driveline-scenario/1\"\nmodel = \"{}\"\nduration = 0.1\nstep = 1e-4\n\
+         output_interval = 1e-3\ninitial_rpm = 2000.0\n[excitation]\nmean_torque = 30.0\n\
+         [[port]]\nnode = \"wheel_left\"\nload = [[0.0, -20.0], [0.05, -300.0]]\n\
+         [[port]]\nnode = \"wheel_right\"\nload_file = \"right.csv\"\n",
+        model_path.display()
+    );
+    let scenario = Scenario::from_toml_str(&text, "s.toml", Some(&dir)).unwrap();
+    let model = scenario
+        .apply_to(&Model::from_path(&model_path).unwrap())
+        .unwrap();
+    let out = driveline::transient::run(&model, &scenario, scenario.solver_options(), &mut |_| {})
+        .unwrap();
+    std::fs::remove_dir_all(&dir).unwrap();
+    let rec = &out.recording;
+    let n = rec.columns.len();
+    assert_eq!(
+        rec.columns[n - 2..],
+        ["wheel_left.load_torque", "wheel_right.load_torque"]
+    );
+    let table = |t: f64, a: f64, b: f64| a + (b - a) * (t / 0.05).min(1.0);
+    for row in &rec.rows {
+        let t = row[0];
+        assert!(
+            (row[n - 2] - table(t, -20.0, -300.0)).abs() < 1e-9,
+            "{row:?}"
+        );
+        assert!(
+            (row[n - 1] - table(t, -20.0, -60.0)).abs() < 1e-9,
+            "{row:?}"
+        );
+    }
+    let left = rec.column("wheel_left.speed").unwrap();
+    let right = rec.column("wheel_right.speed").unwrap();
+    let last = left.len() - 1;
+    assert!(
+        left[last] < right[last] - 0.5,
+        "the differential lets the held-back wheel slow: {} vs {}",
+        left[last],
+        right[last]
+    );
+}
