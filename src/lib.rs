@@ -23,6 +23,7 @@ pub mod modal;
 pub mod model;
 pub mod signal;
 pub mod snapshot;
+pub mod study;
 pub mod transient;
 pub mod vehicle;
 

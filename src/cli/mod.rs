@@ -9,6 +9,7 @@ pub mod orders;
 mod plot;
 pub mod probe;
 mod runup;
+mod study;
 mod table;
 mod transient;
 
@@ -43,6 +44,9 @@ enum Command {
     Campbell(campbell::Args),
     /// Crank-angle-resolved torque of a reciprocating engine: pressures, torques, orders.
     Engine(engine::Args),
+    /// A parameter study: variants of a model (grid or Latin hypercube) on every core, their
+    /// metrics as CSV.
+    Study(study::Args),
 }
 
 /// Runs the chosen subcommand.
@@ -57,6 +61,7 @@ pub fn run(cli: Cli) -> anyhow::Result<()> {
         Command::Runup(args) => runup::run(args),
         Command::Campbell(args) => campbell::run(args),
         Command::Engine(args) => engine::run(args),
+        Command::Study(args) => study::run(args),
     }
 }
 

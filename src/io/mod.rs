@@ -8,6 +8,7 @@ pub mod csv;
 pub mod engine_file;
 mod frequency_list;
 pub mod scenario;
+pub mod study_file;
 pub mod vehicle_file;
 
 pub use engine_file::EngineFile;
