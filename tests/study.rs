@@ -224,3 +224,59 @@ fn the_csv_does_not_depend_on_the_thread_count() {
         "no variant failed"
     );
 }
+
+/// `--plot` draws the chosen metric (lines per value of the second parameter, or a heat map
+/// over both) and a metric the study does not have is refused before any run.
+#[test]
+fn the_plots_name_their_metric_and_a_bad_metric_stops_the_study() {
+    let dir = std::env::temp_dir().join(format!("driveline-study-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let study_file = dir.join("small.toml");
+    std::fs::write(
+        &study_file,
+        format!(
+            "{}\n[[parameter]]\nname = \"clutch.drive[2].stiffness\"\nvalues = [400.0, 800.0]\n\
+             [[parameter]]\nname = \"flywheel.inertia\"\nvalues = [0.12, 0.18]\n\
+             [[analysis]]\nname = \"loaded\"\nconfiguration = \"clutch=drive2\"\n\
+             [[metric]]\nanalysis = \"loaded\"\nkind = \"natural_frequency\"\n",
+            HEAD.replace(
+                "compact_fwd_car.toml",
+                &example("compact_fwd_car.toml").display().to_string()
+            )
+        ),
+    )
+    .unwrap();
+    let run = |extra: &[&str]| {
+        std::process::Command::new(env!("CARGO_BIN_EXE_driveline"))
+            .arg("study")
+            .arg(&study_file)
+            .args(extra)
+            .output()
+            .unwrap()
+    };
+    for (svg, extra) in [("lines.svg", vec![]), ("heat.svg", vec!["--heat-map"])] {
+        let path = dir.join(svg);
+        let mut args = vec!["--plot", path.to_str().unwrap(), "--metric", "loaded.f1"];
+        args.extend(extra);
+        let out = run(&args);
+        assert!(
+            out.status.success(),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        let text = std::fs::read_to_string(&path).unwrap();
+        assert!(text.contains("loaded.f1") && text.contains("<svg"), "{svg}");
+    }
+    let lines = std::fs::read_to_string(dir.join("lines.svg")).unwrap();
+    assert!(lines.contains("flywheel.inertia = 0.12") && lines.contains("flywheel.inertia = 0.18"));
+    let out = run(&[
+        "--plot",
+        dir.join("x.svg").to_str().unwrap(),
+        "--metric",
+        "f9",
+    ]);
+    let e = String::from_utf8_lossy(&out.stderr);
+    assert!(!out.status.success() && e.contains("no metric 'f9'"), "{e}");
+    assert!(out.stdout.is_empty(), "refused before any run");
+    std::fs::remove_dir_all(&dir).unwrap();
+}
