@@ -2,7 +2,7 @@
 //! (`format = "driveline-system/1"`) names its units (each a driveline, engine or vehicle file,
 //! packed into its FMU), their start values, the connections between their variables, the
 //! external inputs as tables and the outputs to record. The master is the fixed-step Jacobi
-//! scheme with held inputs that an FMU container and a plain fmpy loop use: at every
+//! scheme with held inputs (the plain loop an fmpy script writes): at every
 //! communication point each connection's input takes the output it is connected to, each
 //! external input its table's value there, then every unit steps. In initialization mode the
 //! connections are propagated until the inputs settle, so that the initial states agree (the

@@ -2,7 +2,7 @@
 and Vehicle.fmu, as `fmu-build --system` packs and runs them (examples/vehicle_tip_in.toml).
 
 - An fmpy master (the system file's Jacobi scheme with held inputs, as fmu-build's Rust master
-  and an FMU container step) runs them on FMI 2 and on FMI 3: both agree with the Rust run's CSV
+  steps) runs them on FMI 2 and on FMI 3: both agree with the Rust run's CSV
   to rounding (the same binaries, the same calls in the same order: bit for bit).
 - fmu-manipulation-toolbox containers of the three FMUs (FMI 2 and FMI 3) run the same system
   within the coupling's own error.
