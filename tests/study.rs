@@ -280,3 +280,59 @@ fn the_plots_name_their_metric_and_a_bad_metric_stops_the_study() {
     assert!(out.stdout.is_empty(), "refused before any run");
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+/// A run-up analysis: the largest order amplitude at a node and its speed are those of the
+/// run-up of the changed model, computed directly; a node the run-up does not output and an
+/// order it does not excite are refused.
+#[test]
+fn a_runup_metric_is_the_runup_of_the_changed_model() {
+    let head = "format = \"driveline-study/1\"\nmodel = \"paper_test_rig.toml\"\n\
+                [[parameter]]\nname = \"flywheel.inertia\"\nvalues = [0.2]\n\
+                [[analysis]]\nname = \"runup\"\nrunup = \"runup_test_rig.toml\"\n";
+    let metric = |of: &str, order: f64, kind: &str| {
+        format!(
+            "[[metric]]\nanalysis = \"runup\"\nkind = \"{kind}\"\nof = \"{of}\"\norder = {order:?}\n"
+        )
+    };
+    let s = study(&format!(
+        "{head}{}{}",
+        metric("wheel", 2.0, "order_peak"),
+        metric("wheel", 2.0, "order_peak_rpm")
+    ))
+    .unwrap();
+    let got = s.run_variant(&[0.2]).unwrap();
+    let mut model = Model::from_path(&example("paper_test_rig.toml")).unwrap();
+    let fly = model.node_index("flywheel").unwrap();
+    model.nodes[fly].inertia = Some(0.2);
+    let asm = driveline::Assembly::new(&model).unwrap();
+    let spec =
+        driveline::frequency::runup::RunupSpec::from_path(&example("runup_test_rig.toml")).unwrap();
+    let r = driveline::frequency::runup::Runup::new(&asm, &spec)
+        .unwrap()
+        .sweep()
+        .unwrap();
+    let node = r.nodes.iter().position(|n| n == "wheel").unwrap();
+    let k = r.orders.iter().position(|&o| o == 2.0).unwrap();
+    let a = &r.amplitude[node][k];
+    let peak = a.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+    let at = a.iter().position(|&x| x == peak).unwrap();
+    assert_eq!(got, [peak, r.rpm[at]]);
+    assert!(
+        r.rpm[at] > 300.0 && r.rpm[at] < 3000.0,
+        "a resonance inside the sweep"
+    );
+    let e = study(&format!(
+        "{head}{}",
+        metric("crankshaft", 2.0, "order_peak")
+    ))
+    .unwrap_err();
+    assert!(
+        e.contains("'metric[1].of'") && e.contains("not an output of the run-up"),
+        "{e}"
+    );
+    let e = study(&format!("{head}{}", metric("wheel", 3.0, "order_peak"))).unwrap_err();
+    assert!(
+        e.contains("'metric[1].order'") && e.contains("no order 3"),
+        "{e}"
+    );
+}

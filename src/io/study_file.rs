@@ -52,6 +52,8 @@ struct RawAnalysis {
     scenario: Option<String>,
     #[serde(default)]
     configuration: Option<String>,
+    #[serde(default)]
+    runup: Option<String>,
 }
 
 #[derive(Deserialize)]
@@ -63,6 +65,8 @@ struct RawMetric {
     of: Option<String>,
     #[serde(default)]
     mode: Option<usize>,
+    #[serde(default)]
+    order: Option<f64>,
     #[serde(default)]
     from: Option<f64>,
     #[serde(default)]
@@ -219,6 +223,29 @@ impl Study {
                     format!("'{}' names two analyses", a.name),
                 ));
             }
+            let given = [&a.scenario, &a.configuration, &a.runup]
+                .iter()
+                .filter(|x| x.is_some())
+                .count();
+            if given > 1 {
+                return Err(error(
+                    &at("name"),
+                    "an analysis is one of a scenario, a configuration or a run-up".into(),
+                ));
+            }
+            if let Some(path) = &a.runup {
+                let spec = crate::frequency::runup::RunupSpec::from_path(&dir.join(path))
+                    .map_err(|e| error(&at("runup"), e.to_string()))?;
+                let asm = crate::assembly::Assembly::new(&model)
+                    .map_err(|e| error("model", e.to_string()))?;
+                crate::frequency::runup::Runup::new(&asm, &spec)
+                    .map_err(|e| error(&at("runup"), e.to_string()))?;
+                analyses.push(Analysis::Runup {
+                    name: a.name.clone(),
+                    spec: Box::new(spec),
+                });
+                continue;
+            }
             analyses.push(match (&a.scenario, &a.configuration) {
                 (Some(path), None) => {
                     let scenario = Scenario::from_path(&dir.join(path))
@@ -242,12 +269,7 @@ impl Study {
                         configuration,
                     }
                 }
-                (Some(_), Some(_)) => {
-                    return Err(error(
-                        &at("configuration"),
-                        "an analysis is a scenario or a configuration, not both".into(),
-                    ));
-                }
+                (Some(_), Some(_)) => unreachable!("one of them, checked above"),
             });
         }
         if raw.metric.is_empty() {
@@ -263,9 +285,55 @@ impl Study {
                 .iter()
                 .position(|a| a.name() == m.analysis)
                 .ok_or_else(|| error(&at("analysis"), format!("no analysis '{}'", m.analysis)))?;
+            if let Analysis::Runup { spec, .. } = &analyses[analysis] {
+                let order = m.order.unwrap_or(f64::NAN);
+                let kind = match m.kind.as_str() {
+                    "order_peak" => MetricKind::OrderPeak { order },
+                    "order_peak_rpm" => MetricKind::OrderPeakRpm { order },
+                    other => {
+                        return Err(error(
+                            &at("kind"),
+                            format!(
+                                "a run-up is measured by order_peak or order_peak_rpm, found \
+                                 \"{other}\""
+                            ),
+                        ));
+                    }
+                };
+                let of = m.of.clone().unwrap_or_default();
+                if !spec.outputs.contains(&of) {
+                    return Err(error(
+                        &at("of"),
+                        format!(
+                            "'{of}' is not an output of the run-up ({})",
+                            spec.outputs.join(", ")
+                        ),
+                    ));
+                }
+                if !spec.orders.iter().any(|o| o.order == order) {
+                    return Err(error(
+                        &at("order"),
+                        format!("the run-up excites no order {order}"),
+                    ));
+                }
+                let (unit, suffix) = match kind {
+                    MetricKind::OrderPeak { .. } => ("rad/s", "peak"),
+                    _ => ("rpm", "peak_rpm"),
+                };
+                metrics.push(Metric {
+                    column: format!("{}.{of}.order{order}.{suffix}", m.analysis),
+                    unit: unit.to_string(),
+                    analysis,
+                    kind,
+                    of,
+                    from: None,
+                    to: None,
+                });
+                continue;
+            }
             let transient = match &analyses[analysis] {
                 Analysis::Transient { scenario, .. } => Some(scenario.as_ref()),
-                Analysis::Modal { .. } => None,
+                _ => None,
             };
             let of = m.of.clone().unwrap_or_default();
             let needs = |what: &str| error(&at("kind"), format!("'{}' needs {what}", m.kind));
@@ -344,6 +412,9 @@ impl Study {
                 ("natural_frequency", Some(_)) => {
                     return Err(needs("a modal analysis (a configuration)"));
                 }
+                ("order_peak" | "order_peak_rpm", _) => {
+                    return Err(needs("a run-up analysis (runup = FILE)"));
+                }
                 (
                     "surging_frequency" | "impacts" | "force_std" | "peak_to_peak" | "rms" | "peak",
                     None,
@@ -353,7 +424,8 @@ impl Study {
                         &at("kind"),
                         format!(
                             "expected natural_frequency, surging_frequency, peak_to_peak, rms, \
-                             peak, impacts or force_std, found \"{other}\""
+                             peak, impacts, force_std, order_peak or order_peak_rpm, found \
+                             \"{other}\""
                         ),
                     ));
                 }

@@ -6,6 +6,7 @@
 
 use crate::assembly::{Assembly, ElementId};
 use crate::fmi::variables::{Binding, Param, VariableTable};
+use crate::frequency::runup::{Runup, RunupResult, RunupSpec};
 use crate::laws::Configuration;
 use crate::model::{Element, Model, NodeKind};
 use crate::transient::{Scenario, SolverOptions};
@@ -87,13 +88,22 @@ pub enum Analysis {
         /// The configuration (`clutch=drive2`; empty: the default).
         configuration: String,
     },
+    /// An engine-order run-up (the linearized response against engine speed).
+    Runup {
+        /// Its name in the metrics.
+        name: String,
+        /// The run-up specification.
+        spec: Box<RunupSpec>,
+    },
 }
 
 impl Analysis {
     /// Its name.
     pub fn name(&self) -> &str {
         match self {
-            Analysis::Transient { name, .. } | Analysis::Modal { name, .. } => name,
+            Analysis::Transient { name, .. }
+            | Analysis::Modal { name, .. }
+            | Analysis::Runup { name, .. } => name,
         }
     }
 }
@@ -122,6 +132,16 @@ pub enum MetricKind {
     /// N (SAE 2023-01-1136's rattle rating), from the recorded mesh torque over the pinion
     /// radius.
     ForceStd,
+    /// The largest speed amplitude of an engine order at a node over a run-up, rad/s.
+    OrderPeak {
+        /// The order.
+        order: f64,
+    },
+    /// The engine speed of that largest amplitude, rpm.
+    OrderPeakRpm {
+        /// The order.
+        order: f64,
+    },
 }
 
 /// A metric: what, of which analysis, of which channel or mesh, over which window.
@@ -164,6 +184,7 @@ pub struct Study {
 enum Outcome {
     Transient(Box<crate::transient::RunOutput>),
     Modal(Vec<f64>),
+    Runup(RunupResult),
 }
 
 impl Study {
@@ -302,6 +323,14 @@ impl Study {
                     let rigid = modes.rigid_body_count();
                     Outcome::Modal(modes.frequencies_hz().split_off(rigid))
                 }
+                Analysis::Runup { name, spec } => {
+                    let failed = |e: String| format!("{name}: {e}");
+                    let asm = Assembly::new(&model).map_err(|e| failed(e.to_string()))?;
+                    let result = Runup::new(&asm, spec)
+                        .and_then(|mut r| r.sweep())
+                        .map_err(|e| failed(e.to_string()))?;
+                    Outcome::Runup(result)
+                }
             });
         }
         self.metrics
@@ -330,7 +359,14 @@ fn measure(metric: &Metric, outcome: &Outcome, model: &Model) -> Result<f64, Str
             .as_ref()
             .and_then(|r| r.meshes.get(&metric.of))
             .map_or(f64::NAN, |m| m.impacts as f64)),
-        (Outcome::Transient(out), kind) => {
+        (Outcome::Transient(out), kind)
+            if !matches!(
+                kind,
+                MetricKind::NaturalFrequency { .. }
+                    | MetricKind::OrderPeak { .. }
+                    | MetricKind::OrderPeakRpm { .. }
+            ) =>
+        {
             let rec = &out.recording;
             let channel = match kind {
                 MetricKind::ForceStd => format!("{}.torque", metric.of),
@@ -365,7 +401,30 @@ fn measure(metric: &Metric, outcome: &Outcome, model: &Model) -> Result<f64, Str
                 _ => unreachable!("the modal metric on a transient is refused at reading"),
             })
         }
-        (Outcome::Modal(_), _) => unreachable!("transient metrics on a modal analysis are refused"),
+        (
+            Outcome::Runup(r),
+            MetricKind::OrderPeak { order } | MetricKind::OrderPeakRpm { order },
+        ) => {
+            let node = r.nodes.iter().position(|n| *n == metric.of);
+            let k = r.orders.iter().position(|o| o == order);
+            let (Some(node), Some(k)) = (node, k) else {
+                unreachable!("checked: a node and an order of the run-up")
+            };
+            let amplitudes = &r.amplitude[node][k];
+            let (at, peak) =
+                amplitudes
+                    .iter()
+                    .enumerate()
+                    .fold(
+                        (0, f64::NEG_INFINITY),
+                        |m, (s, &a)| if a > m.1 { (s, a) } else { m },
+                    );
+            Ok(match metric.kind {
+                MetricKind::OrderPeak { .. } => peak,
+                _ => r.rpm[at],
+            })
+        }
+        _ => unreachable!("a metric's analysis kind is checked when the file is read"),
     }
 }
 
