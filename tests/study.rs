@@ -147,6 +147,13 @@ fn bad_study_files_stop_before_any_run_naming_the_field() {
             vec!["'metric[1].of'", "'flywheel.sped' is no recorded channel"],
         ),
         (
+            // The run records the rpm of the model's output nodes only.
+            format!(
+                "{HEAD}{STIFFNESS}{TIP_IN}[[metric]]\nanalysis = \"tip_in\"\nkind = \"peak\"\nof = \"side_left.rpm\"\n"
+            ),
+            vec!["'metric[1].of'", "'side_left.rpm' is no recorded channel"],
+        ),
+        (
             format!(
                 "{HEAD}{STIFFNESS}{TIP_IN}[[metric]]\nanalysis = \"tip_in\"\nkind = \"impacts\"\nof = \"mesh1\"\n"
             ),
@@ -168,6 +175,10 @@ fn bad_study_files_stop_before_any_run_naming_the_field() {
             vec!["'metric[1].analysis'", "no analysis 'n'"],
         ),
     ];
+    let recorded = format!(
+        "{HEAD}{STIFFNESS}{TIP_IN}[[metric]]\nanalysis = \"tip_in\"\nkind = \"peak\"\nof = \"side_left.speed\"\n"
+    );
+    assert!(study(&recorded).is_ok(), "every node's speed is recorded");
     for (text, expected) in cases {
         let e = study(&text)
             .err()

@@ -383,13 +383,17 @@ impl Study {
                         )
                     }
                 }
-                (kind @ ("peak_to_peak" | "rms" | "peak"), Some(_)) => {
-                    if !records(&model, &of) {
+                (kind @ ("peak_to_peak" | "rms" | "peak"), Some(s)) => {
+                    let run_model = s
+                        .apply_to(&model)
+                        .map_err(|e| error(&at("analysis"), e.to_string()))?;
+                    if !records(&run_model, &of) {
                         return Err(error(
                             &at("of"),
                             format!(
-                                "'{of}' is no recorded channel (<node>.speed, <node>.velocity, \
-                                 <element>.torque, <node>.rpm, engine.torque)"
+                                "'{of}' is no recorded channel (a column of the run's CSV: \
+                                 <node>.speed, <node>.velocity, <element>.torque, <output \
+                                 node>.rpm, engine.torque...)"
                             ),
                         ));
                     }

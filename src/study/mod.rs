@@ -4,11 +4,11 @@
 //! computation ([`Study::run_variant`]): a caller runs them in any order or in parallel and
 //! gets the same numbers.
 
-use crate::assembly::{Assembly, ElementId};
+use crate::assembly::Assembly;
 use crate::fmi::variables::{Binding, Param, VariableTable};
 use crate::frequency::runup::{Runup, RunupResult, RunupSpec};
 use crate::laws::Configuration;
-use crate::model::{Element, Model, NodeKind};
+use crate::model::{Element, Model};
 use crate::transient::{Scenario, SolverOptions};
 use rand::seq::SliceRandom;
 use rand::{Rng, SeedableRng};
@@ -440,31 +440,16 @@ fn pinion_radius(model: &Model, name: &str) -> f64 {
         .expect("checked: a backlash mesh of the model")
 }
 
-/// Whether `channel` is one a transient run records for `model`: `<node>.speed` of a
-/// rotation node, `<node>.velocity` of a translation node, `<element>.torque` of an element
-/// with a law, `<node>.rpm`, `engine.torque`.
+/// Whether `channel` is a column a transient run of `model` records (other than `time`):
+/// [`crate::transient::run::Channels`].
 pub fn records(model: &Model, channel: &str) -> bool {
-    let Ok(asm) = Assembly::new(model) else {
-        return false;
-    };
-    if channel == "engine.torque" {
-        return true;
-    }
-    let Some((name, quantity)) = channel.rsplit_once('.') else {
-        return false;
-    };
-    match quantity {
-        "speed" | "rpm" => asm
-            .node(name)
-            .is_some_and(|n| asm.dofs[n.index()].kind == NodeKind::Rotation),
-        "velocity" => asm
-            .node(name)
-            .is_some_and(|n| asm.dofs[n.index()].kind == NodeKind::Translation),
-        "torque" => asm
-            .element(name)
-            .is_some_and(|e: ElementId| asm.coupling(e).is_some()),
-        _ => false,
-    }
+    Assembly::new(model).is_ok_and(|asm| {
+        channel != "time"
+            && crate::transient::run::Channels::new(model, &asm)
+                .columns
+                .iter()
+                .any(|c| c == channel)
+    })
 }
 
 /// Whether `name` is a gear mesh of `model` with backlash.

@@ -7,7 +7,7 @@
 use super::scenario::{ModalDamping, Scenario, SummaryKind};
 use super::summary::{Backout, MeshRattle, Named, Rattle, RunSummary, SpeedPhase, Surging};
 use super::{PortLaw, Simulator, SolverOptions, TorqueInput, TransientError};
-use crate::assembly::{ElementId, LawSpec, NodeId};
+use crate::assembly::{Assembly, ElementId, LawSpec, NodeId};
 use crate::laws::{self, ClutchSide, MeshState, State};
 use crate::modal::{self, RIGID_BODY_HZ};
 use crate::model::{Model, NodeKind};
@@ -66,6 +66,83 @@ pub struct RunOutput {
     pub summary: RunSummary,
 }
 
+/// The channels a run of `model` (assembled as `asm`) records: the CSV's column names and the
+/// elements, nodes, clutches and meshes its rows are taken from.
+pub struct Channels {
+    /// `time`, then every node's speed, the elements' torques, the output nodes' rpm, the
+    /// clutches' stages, the meshes' contacts, `engine.torque`, the input's angle, the ports'
+    /// loads ([`Recording::columns`]).
+    pub columns: Vec<String>,
+    with_law: Vec<usize>,
+    rpm_nodes: Vec<usize>,
+    clutches: Vec<usize>,
+    meshes: Vec<usize>,
+}
+
+impl Channels {
+    /// The channels of `model`.
+    pub fn new(model: &Model, asm: &Assembly) -> Channels {
+        let input = asm.input_node();
+        let mut columns = vec!["time".to_string()];
+        for d in &asm.dofs {
+            columns.push(match d.kind {
+                NodeKind::Rotation => format!("{}.speed", d.name),
+                NodeKind::Translation => format!("{}.velocity", d.name),
+            });
+        }
+        let with_law: Vec<usize> = (0..asm.element_names.len())
+            .filter(|&e| asm.couplings.iter().any(|c| c.element == e))
+            .collect();
+        for &e in &with_law {
+            columns.push(format!("{}.torque", asm.element_names[e]));
+        }
+        let rpm_nodes: Vec<usize> = model
+            .outputs
+            .iter()
+            .copied()
+            .filter(|&i| model.nodes[i].kind == NodeKind::Rotation)
+            .collect();
+        for &i in &rpm_nodes {
+            columns.push(format!("{}.rpm", model.nodes[i].name));
+        }
+        let clutches: Vec<usize> = (0..asm.couplings.len())
+            .filter(|&c| matches!(asm.couplings[c].law, LawSpec::Clutch(_)))
+            .collect();
+        let meshes: Vec<usize> = (0..asm.couplings.len())
+            .filter(|&c| matches!(asm.couplings[c].law, LawSpec::Backlash { .. }))
+            .collect();
+        for &c in &clutches {
+            columns.push(format!(
+                "{}.stage",
+                asm.element_names[asm.couplings[c].element]
+            ));
+        }
+        for &c in &meshes {
+            columns.push(format!(
+                "{}.contact",
+                asm.element_names[asm.couplings[c].element]
+            ));
+        }
+        columns.push("engine.torque".to_string());
+        columns.push(format!("{}.angle", asm.dofs[input.index()].name));
+        for port in asm.ports() {
+            let d = &asm.dofs[port.index()];
+            columns.push(match d.kind {
+                NodeKind::Rotation => format!("{}.load_torque", d.name),
+                NodeKind::Translation => format!("{}.load_force", d.name),
+            });
+        }
+
+        Channels {
+            columns,
+            with_law,
+            rpm_nodes,
+            clutches,
+            meshes,
+        }
+    }
+}
+
 /// Runs `scenario` on `model` (with the scenario's excitation node already applied, see
 /// [`Scenario::apply_to`]); `progress` receives the fraction done every 5 %. A model of more
 /// than [`super::MAX_TRANSIENT_COORDINATES`] is refused before anything is allocated, and the run
@@ -93,56 +170,13 @@ pub fn run(
     let asm = sim.assembly().clone();
     let input = asm.input_node();
 
-    // Channels.
-    let mut columns = vec!["time".to_string()];
-    for d in &asm.dofs {
-        columns.push(match d.kind {
-            NodeKind::Rotation => format!("{}.speed", d.name),
-            NodeKind::Translation => format!("{}.velocity", d.name),
-        });
-    }
-    let with_law: Vec<usize> = (0..asm.element_names.len())
-        .filter(|&e| asm.couplings.iter().any(|c| c.element == e))
-        .collect();
-    for &e in &with_law {
-        columns.push(format!("{}.torque", asm.element_names[e]));
-    }
-    let rpm_nodes: Vec<usize> = model
-        .outputs
-        .iter()
-        .copied()
-        .filter(|&i| model.nodes[i].kind == NodeKind::Rotation)
-        .collect();
-    for &i in &rpm_nodes {
-        columns.push(format!("{}.rpm", model.nodes[i].name));
-    }
-    let clutches: Vec<usize> = (0..asm.couplings.len())
-        .filter(|&c| matches!(asm.couplings[c].law, LawSpec::Clutch(_)))
-        .collect();
-    let meshes: Vec<usize> = (0..asm.couplings.len())
-        .filter(|&c| matches!(asm.couplings[c].law, LawSpec::Backlash { .. }))
-        .collect();
-    for &c in &clutches {
-        columns.push(format!(
-            "{}.stage",
-            asm.element_names[asm.couplings[c].element]
-        ));
-    }
-    for &c in &meshes {
-        columns.push(format!(
-            "{}.contact",
-            asm.element_names[asm.couplings[c].element]
-        ));
-    }
-    columns.push("engine.torque".to_string());
-    columns.push(format!("{}.angle", asm.dofs[input.index()].name));
-    for port in asm.ports() {
-        let d = &asm.dofs[port.index()];
-        columns.push(match d.kind {
-            NodeKind::Rotation => format!("{}.load_torque", d.name),
-            NodeKind::Translation => format!("{}.load_force", d.name),
-        });
-    }
+    let Channels {
+        columns,
+        with_law,
+        rpm_nodes,
+        clutches,
+        meshes,
+    } = Channels::new(model, &asm);
 
     let record = |sim: &Simulator| -> Vec<f64> {
         let mut row = Vec::with_capacity(columns.len());
