@@ -208,6 +208,26 @@ fn the_vehicle_fmu_is_the_vehicle() {
     assert!(e.contains("mass = -1") && e.contains("'mass'"), "{e}");
     unit.set(&[mass], &[1270.0], VarType::Real).unwrap();
     unit.exit_initialization().unwrap();
+    for (vrs, orders, message) in [
+        (
+            vec![left],
+            vec![1, 1],
+            "1 value references, 2 orders and 1 values",
+        ),
+        (vec![left], vec![2], "derivative order 2"),
+        (
+            vec![grade],
+            vec![1],
+            "only the wheel speeds have derivatives",
+        ),
+    ] {
+        let values = vec![1.0; vrs.len()];
+        let e = unit
+            .set_input_derivatives(&vrs, &orders, &values)
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains(message), "{e}");
+    }
     let spec = VehicleFile::default_vehicle().spec;
     let mut car = Vehicle::new(spec, 5.0);
     let h = 1e-3;

@@ -7,8 +7,8 @@
 #![forbid(unsafe_code)]
 
 use super::unit::{
-    SlaveError, SlaveState, Status, Unit, check_settable, checked_start_time, checked_stop_time,
-    split_step, variable,
+    SlaveError, SlaveState, Status, Unit, check_derivative_arguments, check_settable,
+    checked_start_time, checked_stop_time, split_step, variable,
 };
 use super::variables::{Binding, Causality, VarType, VariableTable, edited_file};
 use crate::engine::{Engine, OperatingPoint};
@@ -211,14 +211,7 @@ impl Unit for EngineUnit {
         orders: &[i32],
         out: &mut [f64],
     ) -> Result<(), SlaveError> {
-        if vrs.len() != orders.len() || vrs.len() != out.len() {
-            return Err(SlaveError::BadArgument(format!(
-                "{} value references, {} orders and {} values",
-                vrs.len(),
-                orders.len(),
-                out.len()
-            )));
-        }
+        check_derivative_arguments(vrs.len(), orders.len(), out.len())?;
         self.ensure_engine()?;
         let point = self.point();
         let (speed, angle) = (

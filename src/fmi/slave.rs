@@ -12,8 +12,8 @@
 #![forbid(unsafe_code)]
 
 use super::unit::{
-    SlaveError, SlaveState, Status, Unit, check_settable, checked_start_time, checked_stop_time,
-    split_step, variable,
+    SlaveError, SlaveState, Status, Unit, check_derivative_arguments, check_settable,
+    checked_start_time, checked_stop_time, split_step, variable,
 };
 use super::variables::{Binding, Causality, Param, VarType, VariableTable, apply_parameters};
 use crate::assembly::{ElementId, NodeId};
@@ -521,14 +521,7 @@ impl Unit for Slave {
         orders: &[i32],
         values: &[f64],
     ) -> Result<(), SlaveError> {
-        if vrs.len() != orders.len() || vrs.len() != values.len() {
-            return Err(SlaveError::BadArgument(format!(
-                "{} value references, {} orders and {} values",
-                vrs.len(),
-                orders.len(),
-                values.len()
-            )));
-        }
+        check_derivative_arguments(vrs.len(), orders.len(), values.len())?;
         let mut updates = Vec::with_capacity(vrs.len());
         for ((&vr, &order), &x) in vrs.iter().zip(orders).zip(values) {
             let v = variable(&self.table, vr, VarType::Real)?;

@@ -268,6 +268,22 @@ pub fn variable(table: &VariableTable, vr: u32, ty: VarType) -> Result<&Variable
     Ok(v)
 }
 
+/// The value references, orders and values of an input or output derivative call are as many
+/// each, else the error giving the three counts.
+pub fn check_derivative_arguments(
+    vrs: usize,
+    orders: usize,
+    values: usize,
+) -> Result<(), SlaveError> {
+    if vrs == orders && vrs == values {
+        Ok(())
+    } else {
+        Err(SlaveError::BadArgument(format!(
+            "{vrs} value references, {orders} orders and {values} values"
+        )))
+    }
+}
+
 /// Whether `x` may be set into `v` now (inputs any time, parameters before initialization,
 /// finite values only).
 pub fn check_settable(v: &Variable, x: f64, initialized: bool) -> Result<(), SlaveError> {
