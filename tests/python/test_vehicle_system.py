@@ -5,7 +5,8 @@ and Vehicle.fmu, as `fmu-build --system` packs and runs them (examples/vehicle_t
   steps) runs them on FMI 2 and on FMI 3: both agree with the Rust run's CSV
   to rounding (the same binaries, the same calls in the same order: bit for bit).
 - fmu-manipulation-toolbox containers of the three FMUs (FMI 2 and FMI 3) run the same system
-  within the coupling's own error.
+  within the coupling's own error; libcosim (FMI 2) runs the small system's two FMUs as the
+  master does, to rounding.
 - The coupling's accuracy against an independent integration of the same equations written
   here (tests/python/data/small_vehicle.toml: a small linear driveline at its hubs on the
   car's slip-tyre vehicle, scipy's DOP853 at a relative tolerance of 1e-11): at communication
@@ -391,3 +392,58 @@ def test_the_systems_fmus_validate(version):
         assert names[f"{wheel}.angle"].causality == "output"
     outputs = md.outputs
     assert all(not u.dependencies for u in outputs), "no output depends on an input"
+
+
+def test_libcosim_runs_the_driveline_at_its_hubs_on_the_vehicle():
+    """libcosim (FMI 2) with the small system's two FMUs, the wheels' speeds and the tyres'
+    torques connected, the engine torque's step at 0.1 s by its override manipulator: it
+    initializes and steps through, and gives the fmpy master's run to rounding (its fixed-step
+    algorithm exchanges the connections as the master's Jacobi scheme does; it counts time in
+    integer nanoseconds, so the bound is the project's libcosim bound, 1e-12 of each channel's
+    largest value, where the coupling's own error at this step is some 1e-4 of it)."""
+    from libcosimpy.CosimEnums import CosimExecutionState
+    from libcosimpy.CosimExecution import CosimExecution
+    from libcosimpy.CosimManipulator import CosimManipulator
+    from libcosimpy.CosimObserver import CosimObserver
+    from libcosimpy.CosimSlave import CosimLocalSlave
+    from fmpy import read_model_description
+
+    system = read_system(SMALL)
+    step = system["step"]
+    execution = CosimExecution.from_step_size(step_size=round(step * 1e9))
+    index, vrs = {}, {}
+    for u in system["unit"]:
+        path = unit_fmu(system, u, "fmi2")
+        vrs[u["name"]] = {v.name: v.valueReference
+                          for v in read_model_description(path).modelVariables}
+        index[u["name"]] = execution.add_local_slave(
+            CosimLocalSlave(fmu_path=path, instance_name=u["name"]))
+        for k, v in u.get("start", {}).items():
+            assert execution.real_initial_value(index[u["name"]], vrs[u["name"]][k], float(v))
+    for a, b in system["connections"]:
+        (fu, fv), (tu, tv) = split(a), split(b)
+        # (libcosim's C convention: 0 for success)
+        assert execution.connect_real_variables(
+            index[fu], vrs[fu][fv], index[tu], vrs[tu][tv]) == 0
+    observer = CosimObserver.create_last_value()
+    execution.add_observer(observer)
+    manipulator = CosimManipulator.create_override()
+    execution.add_manipulator(manipulator)
+    torque = vrs["driveline"]["engine_torque"]
+    names = system["outputs"]
+    rows = []
+    for k in range(round(system["duration"] / step)):
+        if k == round(0.1 / step):
+            assert manipulator.slave_real_values(index["driveline"], [torque], [100.0])
+        assert execution.step(), f"libcosim step {k} failed"
+        rows.append([observer.last_real_values(index[u], [vrs[u][v]])[0]
+                     for u, v in map(split, names)])
+    assert execution.status().state != CosimExecutionState.ERROR.value
+    cosim = np.array(rows)
+    ours = run_jacobi(system, "fmi2")[1:, 1:]
+    for i, c in enumerate(names):
+        difference = np.max(np.abs(cosim[:, i] - ours[:, i])) / np.max(np.abs(ours[:, i]))
+        print(f"libcosim, {c}: {difference:.3e} of its largest value from the master")
+        assert difference <= 1e-12, (c, difference)
+    assert cosim[-1, names.index("vehicle.vehicle.velocity")] > \
+        cosim[0, names.index("vehicle.vehicle.velocity")] + 0.5, "the car accelerates"
